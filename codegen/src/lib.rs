@@ -1,0 +1,1 @@
+//! `costate-codegen`: symbolic IR, exact derivatives, simplification, CSE, emission, audit printers.

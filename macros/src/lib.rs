@@ -1,0 +1,1 @@
+//! `costate-macros`: the `hamiltonian!` proc-macro.

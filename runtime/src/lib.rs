@@ -1,0 +1,17 @@
+//! `costate-runtime`: what consumes the generated models.
+//!
+//! The data flow is one way: the `hamiltonian!` macro emits types implementing
+//! [`Model`] (and [`DualModel`]); this crate integrates them, propagates their
+//! variational equations across arcs and junctions, and solves the two-point
+//! boundary-value problem by Newton-Raphson shooting. It knows nothing of how a
+//! model was derived.
+
+pub mod model;
+
+pub use model::{
+    ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,
+    StateInfo,
+};
+
+/// Re-exported so that generated code and generated checks need no direct dependency.
+pub use num_dual;

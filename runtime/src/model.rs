@@ -1,0 +1,220 @@
+//! The traits that generated models implement and the solver consumes.
+//!
+//! This module is the meeting point of the project: `costate-codegen` emits
+//! `impl Model for ...` and `impl DualModel for ...` blocks (by path, without a
+//! crate dependency), and everything else in the runtime is written against
+//! these traits only. Nothing here knows how a model was produced, so a model
+//! written by hand is just as welcome (the runtime's own tests use some).
+//!
+//! # Layout of the combined vector `y`
+//!
+//! `y` holds every scalar of the states, in declaration order, followed by
+//! every scalar of the costates in the same order (so `y.len() == 2 * n_states`).
+//! A 3-vector state `r` occupies three consecutive slots `r[0], r[1], r[2]`.
+//! [`Model::order`] lists the slot names exactly as `costate eval` prints them.
+//!
+//! # Layout of the parameter vector `p`
+//!
+//! `p` holds every scalar of the declared parameters, then every scalar of the
+//! declared time-dependent inputs (such as the thrust acceleration `a(t)` of a
+//! staged vehicle). The runtime writes the input slots before each evaluation;
+//! the model treats them as constants at that instant.
+
+use num_dual::DualNum;
+
+/// Whether a declared quantity is a scalar or a 3-vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Scalar,
+    Vector3,
+}
+
+impl Shape {
+    /// Number of scalar slots the quantity occupies.
+    pub const fn len(self) -> usize {
+        match self {
+            Shape::Scalar => 1,
+            Shape::Vector3 => 3,
+        }
+    }
+
+    /// Always false; present so that `len` reads naturally to clippy.
+    pub const fn is_empty(self) -> bool {
+        false
+    }
+}
+
+/// A state and the name of its costate (adjoint) variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateInfo {
+    pub name: &'static str,
+    pub costate: &'static str,
+    pub shape: Shape,
+}
+
+/// Whether a parameter is constant along an arc or supplied as a function of the
+/// independent variable by the runtime.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamKind {
+    Constant,
+    Input,
+}
+
+/// A declared parameter or time-dependent input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ParamInfo {
+    pub name: &'static str,
+    pub shape: Shape,
+    pub kind: ParamKind,
+}
+
+/// A declared control (a quantity given by a control law of the model).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ControlInfo {
+    pub name: &'static str,
+    pub shape: Shape,
+}
+
+/// What a declared scalar function of (independent, y, p) is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FunctionKind {
+    /// A terminal or initial condition (orbit radius, inclination, energy, ...).
+    Boundary,
+    /// A switching function whose zeros are arc boundaries (throttle, relight, ...).
+    Switching,
+}
+
+/// A declared boundary or switching function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FunctionInfo {
+    pub name: &'static str,
+    pub kind: FunctionKind,
+}
+
+/// A closed-loop canonical system `y' = F(t, y, p)` derived from a Hamiltonian.
+///
+/// Every method that writes into a slice writes all of it and allocates nothing;
+/// slice lengths are the caller's responsibility (`dim()`, `n_params()`, ...) and
+/// are checked only by debug assertions, since these calls sit in the innermost
+/// integration loop.
+pub trait Model: Send + Sync {
+    /// The model's registered name (for example `launch_singular_free`).
+    fn name(&self) -> &'static str;
+    /// One-paragraph description, from the model's doc comment.
+    fn description(&self) -> &'static str {
+        ""
+    }
+    /// Name of the independent variable (`t`, `phi`, ...).
+    fn independent(&self) -> &'static str;
+    /// Declared states, in order, with their costates.
+    fn states(&self) -> &'static [StateInfo];
+    /// Declared parameters and inputs, in order (constants and inputs interleaved
+    /// as declared; `p` holds constants first, then inputs, see the module docs).
+    fn parameters(&self) -> &'static [ParamInfo];
+    /// Declared controls, in order.
+    fn controls(&self) -> &'static [ControlInfo];
+    /// Declared boundary and switching functions, in order.
+    fn functions(&self) -> &'static [FunctionInfo];
+    /// Names of the scalar slots of `y`: states first, then costates (`r[0]`, `m`, `mu[2]`, ...).
+    fn order(&self) -> &'static [&'static str];
+    /// Names of the scalar slots of `p`.
+    fn param_order(&self) -> &'static [&'static str];
+
+    /// Length of `y` (twice the number of state scalars).
+    fn dim(&self) -> usize {
+        self.order().len()
+    }
+    /// Number of state scalars (the first half of `y`).
+    fn n_states(&self) -> usize {
+        self.dim() / 2
+    }
+    /// Length of `p`.
+    fn n_params(&self) -> usize {
+        self.param_order().len()
+    }
+    /// Number of control scalars.
+    fn n_controls(&self) -> usize {
+        self.controls().iter().map(|c| c.shape.len()).sum()
+    }
+
+    /// Closed-loop right-hand side: `dy = [dH/dlambda; -dH/dx]` with the control law substituted.
+    fn rhs(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64]);
+    /// Jacobian `d rhs / d y` of the closed-loop system, row-major, `dim * dim`.
+    fn jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
+    /// Right-hand side and Jacobian together (generated code shares temporaries).
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64], jac: &mut [f64]) {
+        self.rhs(t, y, p, dy);
+        self.jacobian(t, y, p, jac);
+    }
+    /// Jacobian `d rhs / d p`, row-major, `dim * n_params` (for parameter unknowns).
+    fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
+    /// Value of the Hamiltonian with the control law substituted.
+    fn hamiltonian(&self, t: f64, y: &[f64], p: &[f64]) -> f64;
+    /// Values of the controls given by the control laws, `n_controls` scalars.
+    fn control_values(&self, t: f64, y: &[f64], p: &[f64], u: &mut [f64]);
+    /// Value of declared function `k` (index into [`Model::functions`]).
+    fn function(&self, k: usize, t: f64, y: &[f64], p: &[f64]) -> f64;
+    /// Gradient of declared function `k` with respect to `y` (written into `grad`,
+    /// `dim` scalars); returns its partial derivative with respect to the
+    /// independent variable.
+    fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
+
+    /// Index of a declared function by name.
+    fn function_index(&self, name: &str) -> Option<usize> {
+        self.functions().iter().position(|f| f.name == name)
+    }
+    /// Index of the first slot of state or costate `name` in `y`.
+    fn slot(&self, name: &str) -> Option<usize> {
+        let mut offset = 0;
+        let n = self.n_states();
+        for s in self.states() {
+            if s.name == name {
+                return Some(offset);
+            }
+            if s.costate == name {
+                return Some(n + offset);
+            }
+            offset += s.shape.len();
+        }
+        None
+    }
+    /// Index of the first slot of parameter or input `name` in `p`.
+    fn param_slot(&self, name: &str) -> Option<usize> {
+        let mut offset = 0;
+        for kind in [ParamKind::Constant, ParamKind::Input] {
+            for q in self.parameters().iter().filter(|q| q.kind == kind) {
+                if q.name == name {
+                    return Some(offset);
+                }
+                offset += q.shape.len();
+            }
+        }
+        None
+    }
+}
+
+/// The same model evaluated with any dual-number type: what the generated checks
+/// differentiate. Not object-safe (generic methods), hence separate from [`Model`].
+pub trait DualModel: Model {
+    /// Closed-loop right-hand side over dual numbers.
+    fn rhs_dual<D: DualNum<Primitive = f64> + Copy>(&self, t: D, y: &[D], p: &[D], dy: &mut [D]);
+    /// Hamiltonian with the controls given explicitly (held fixed), not by their law.
+    /// `rhs` must equal the symplectic gradient of this at `u = control_values(...)`.
+    fn hamiltonian_open_loop_dual<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        t: D,
+        y: &[D],
+        p: &[D],
+        u: &[D],
+    ) -> D;
+    /// Hamiltonian with the control law substituted, over dual numbers.
+    fn hamiltonian_dual<D: DualNum<Primitive = f64> + Copy>(&self, t: D, y: &[D], p: &[D]) -> D;
+    /// Declared function `k` over dual numbers.
+    fn function_dual<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        k: usize,
+        t: D,
+        y: &[D],
+        p: &[D],
+    ) -> D;
+}
