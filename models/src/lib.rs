@@ -1,2 +1,11 @@
 //! `costate-models`: the papers' models, their missions and the `costate` command line.
+//!
+//! Folders follow the data flow: the models (one file each, written with
+//! `hamiltonian!`), `registry` (models by name), `missions` (boundary-value
+//! problems assembled from models), `cli` (the `costate` program's commands).
+
+pub mod cli;
+pub mod missions;
+pub mod registry;
+
 pub use costate_runtime as runtime;

@@ -159,6 +159,17 @@ pub trait Model: Send + Sync {
     /// independent variable.
     fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
 
+    /// The derived equations as plain text (state and costate equations, Jacobian,
+    /// CSE temporaries named before use, operation counts), for an audit against a
+    /// paper. Generated models return the text produced at macro-expansion time.
+    fn audit_text(&self) -> Option<&'static str> {
+        None
+    }
+    /// The same derived equations as LaTeX.
+    fn audit_latex(&self) -> Option<&'static str> {
+        None
+    }
+
     /// Index of a declared function by name.
     fn function_index(&self, name: &str) -> Option<usize> {
         self.functions().iter().position(|f| f.name == name)

@@ -1,4 +1,9 @@
+use clap::Parser;
+
 fn main() {
-    eprintln!("costate: no commands yet");
-    std::process::exit(2);
+    let cli = costate_models::cli::Cli::parse();
+    if let Err(e) = costate_models::cli::run(cli) {
+        eprintln!("costate: {e}");
+        std::process::exit(e.code);
+    }
 }

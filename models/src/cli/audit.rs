@@ -1,0 +1,10 @@
+//! `costate audit`.
+
+use super::CliError;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> Result<(), CliError> {
+    Err(CliError::new("costate audit: not implemented yet"))
+}

@@ -1,0 +1,10 @@
+//! `costate eval`.
+
+use super::CliError;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {}
+
+pub fn run(_args: Args) -> Result<(), CliError> {
+    Err(CliError::new("costate eval: not implemented yet"))
+}

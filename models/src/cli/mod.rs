@@ -1,0 +1,68 @@
+//! The `costate` command line. One module per command; each returns
+//! `Result<(), CliError>` so that `main` is the only place that prints an error
+//! and picks the exit code (user input never panics).
+
+pub mod audit;
+pub mod eval;
+pub mod list;
+pub mod solve;
+
+use clap::{Parser, Subcommand};
+
+/// An error to report on standard error, with the process exit code.
+#[derive(Debug)]
+pub struct CliError {
+    pub message: String,
+    pub code: i32,
+}
+
+impl CliError {
+    pub fn new(message: impl Into<String>) -> Self {
+        CliError {
+            message: message.into(),
+            code: 2,
+        }
+    }
+}
+
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// `clap` parses the command line: it gives `--help`, typed values and
+/// clear usage errors with a non-zero exit for free, which hand-written parsing
+/// would only approximate.
+#[derive(Parser, Debug)]
+#[command(
+    name = "costate",
+    version,
+    about = "Indirect trajectory optimization: models, audits, shooting"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// List the models, one line each.
+    List(list::Args),
+    /// Evaluate a model's right-hand side, Jacobian and Hamiltonian at a point.
+    Eval(eval::Args),
+    /// Print a model's derived equations for an audit.
+    Audit(audit::Args),
+    /// Solve a mission's two-point boundary-value problem.
+    Solve(solve::Args),
+}
+
+/// Run a parsed command line.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::List(a) => list::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Audit(a) => audit::run(a),
+        Command::Solve(a) => solve::run(a),
+    }
+}

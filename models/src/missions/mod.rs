@@ -1,0 +1,1 @@
+//! Boundary-value problems assembled from models: what `costate solve` runs.
