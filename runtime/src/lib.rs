@@ -7,6 +7,7 @@
 //! model was derived.
 
 pub mod model;
+pub mod newton;
 
 pub use model::{
     ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,
