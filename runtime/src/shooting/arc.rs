@@ -1,0 +1,104 @@
+//! One arc: a model, its parameters and inputs, and how it ends.
+
+use crate::integrate::Direction;
+use crate::Model;
+
+/// Time-dependent inputs (such as the thrust acceleration `a(t)` of a staged
+/// vehicle): writes the model's input slots (the tail of `p`, after the
+/// constants; see [`crate::model`]) for time `t`. Called before every
+/// right-hand-side evaluation, so it must not allocate.
+pub type Inputs<'a> = &'a (dyn Fn(f64, &mut [f64]) + Send + Sync);
+
+/// A scalar function `g(t, y, p)` that ends an arc when it crosses zero, when it
+/// is not one of the model's declared functions.
+pub trait EventFunction: Send + Sync {
+    fn value(&self, t: f64, y: &[f64], p: &[f64]) -> f64;
+    /// Writes `dg/dy` into `grad` (all `y.len()` entries) and returns `dg/dt`.
+    fn gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
+}
+
+/// The event surface of an event-ended arc.
+#[derive(Clone, Copy)]
+pub enum Surface<'a> {
+    /// A declared [`Model::function`] of the arc's model, by index.
+    Function(usize),
+    /// Any other function with its gradient.
+    Custom(&'a dyn EventFunction),
+}
+
+impl Surface<'_> {
+    pub(crate) fn value(&self, model: &dyn Model, t: f64, y: &[f64], p: &[f64]) -> f64 {
+        match self {
+            Surface::Function(k) => model.function(*k, t, y, p),
+            Surface::Custom(g) => g.value(t, y, p),
+        }
+    }
+
+    pub(crate) fn gradient(
+        &self,
+        model: &dyn Model,
+        t: f64,
+        y: &[f64],
+        p: &[f64],
+        grad: &mut [f64],
+    ) -> f64 {
+        match self {
+            Surface::Function(k) => model.function_gradient(*k, t, y, p, grad),
+            Surface::Custom(g) => g.gradient(t, y, p, grad),
+        }
+    }
+}
+
+/// How an arc ends.
+#[derive(Clone, Copy)]
+pub enum End<'a> {
+    /// At a fixed value of the independent variable.
+    At(f64),
+    /// At the value of Newton unknown `z[index]` (a switching time).
+    Unknown(usize),
+    /// At the first crossing of `surface` in `direction` before `t_max`; not
+    /// reaching it is [`ShootingError::EventNotReached`](super::ShootingError).
+    Event {
+        surface: Surface<'a>,
+        direction: Direction,
+        t_max: f64,
+    },
+}
+
+/// One arc of a multi-arc problem.
+#[derive(Clone)]
+pub struct Arc<'a> {
+    pub model: &'a dyn Model,
+    /// The full parameter vector `p` (`model.n_params()` scalars); input slots are
+    /// overwritten by `inputs` before each evaluation.
+    pub params: Vec<f64>,
+    pub inputs: Option<Inputs<'a>>,
+    pub end: End<'a>,
+}
+
+impl<'a> Arc<'a> {
+    pub fn new(model: &'a dyn Model, params: Vec<f64>, end: End<'a>) -> Self {
+        Arc {
+            model,
+            params,
+            inputs: None,
+            end,
+        }
+    }
+
+    pub fn with_inputs(mut self, inputs: Inputs<'a>) -> Self {
+        self.inputs = Some(inputs);
+        self
+    }
+
+    /// Index of the first input slot in `p`.
+    pub(crate) fn first_input(&self) -> usize {
+        use crate::ParamKind;
+        self.model
+            .parameters()
+            .iter()
+            .filter(|q| q.kind == ParamKind::Constant)
+            .map(|q| q.shape.len())
+            .sum()
+    }
+}

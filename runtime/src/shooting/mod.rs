@@ -1,0 +1,59 @@
+//! Multi-arc shooting: arcs, junctions, and the sensitivities that cross them.
+//!
+//! A [`Problem`] is an initial state `y0(z)` at a fixed `t0` followed by a
+//! sequence of [`Arc`]s, each with its own model, parameters and inputs, joined
+//! by [`Junction`] maps. `z` are the Newton unknowns (initial costates,
+//! switching times, jump multipliers, ...). An arc ends at a fixed time, at a
+//! time that is itself an unknown, or on an event `g(t, y) = 0` ([`End`]).
+//! [`Problem::shoot`] integrates the arcs and, on request, the sensitivities
+//! `dy/dz` with them, and returns a [`Trajectory`] whose arc boundaries carry
+//! *total* derivatives: how the state at the (moving) boundary changes with `z`.
+//! [`ShootingSystem`] turns a problem plus named boundary [`Condition`]s into a
+//! [`newton::System`](crate::newton::System).
+//!
+//! # How sensitivities cross arc boundaries
+//!
+//! Inside an arc the fixed-time sensitivity `S = dy/dz` obeys the variational
+//! equations `S' = A S` with `A = dF/dy` (the model's closed-loop Jacobian).
+//! At the end time `t_e(z)` of an arc the total derivative of the state there is
+//!
+//! `Dy_e = S(t_e) + F^-(t_e) Dt_e`,
+//!
+//! where `Dt_e` is `0` for a fixed end, the unit row `e_j` when the end is
+//! unknown `z_j`, and, for an event `g(t, y) = 0` (TN D-5117, the `delta t_f`
+//! of (B14)),
+//!
+//! `Dt_e = -(dg/dy . S(t_e)) / g'`, with `g' = dg/dt + dg/dy . F^-`.
+//!
+//! A junction `y+ = J(t, y-, z)` maps that to `Dy+ = J_y Dy_e + J_t Dt_e + J_z`,
+//! and the next arc starts from the fixed-time sensitivity
+//!
+//! `S+ = Dy+ - F^+ Dt_e`.
+//!
+//! With the identity junction this is `S+ = S- + (F^- - F^+) Dt_e`: TN D-5117
+//! (B12). **Sign:** (B12) is printed as `(dx)+ = (dx)- + (x'+ - x'-) dt`; a
+//! perturbed trajectory whose switch comes `dt` later follows the old law for
+//! `dt` longer, which gives `(x'- - x'+) dt`, and this is the sign the paper
+//! itself uses in its worked instance at `t3`,
+//! `(dv)+ = (dv)- + a (f - lambda-hat)- dt3` (before `t3`, `v' = a f + G`; after,
+//! `v' = a lambda-hat + G`). The code follows the derivation; the tests compare
+//! it with central finite differences of whole trajectories.
+
+mod arc;
+mod condition;
+mod error;
+mod junction;
+mod problem;
+mod propagate;
+mod record;
+mod system;
+mod trajectory;
+
+pub use arc::{Arc, End, EventFunction, Inputs, Surface};
+pub use condition::{Condition, ConditionPartials, Point};
+pub use error::ShootingError;
+pub use junction::{Junction, Map, Select, Source};
+pub use problem::{InitialState, Problem};
+pub use record::{ArcObserver, Recorder, Sample};
+pub use system::{PartialsMode, ShootingSystem};
+pub use trajectory::{ArcRun, Boundary, Trajectory};

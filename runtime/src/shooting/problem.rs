@@ -1,0 +1,293 @@
+//! A multi-arc problem and one shot through it.
+
+use super::record::{Adapter, ArcObserver};
+use super::{propagate, Arc, ArcRun, Boundary, End, Junction, ShootingError, Trajectory};
+use crate::integrate::{Dop853, Options};
+
+/// The initial state as a function of the unknowns: writes `y0(z)` and, when
+/// asked, `dy0/dz` (`dim x k`, row-major, pre-zeroed).
+pub type InitialState<'a> = Box<dyn Fn(&[f64], &mut [f64], Option<&mut [f64]>) + Send + Sync + 'a>;
+
+/// Arcs from a fixed initial time, joined by junctions.
+pub struct Problem<'a> {
+    pub t0: f64,
+    pub initial: InitialState<'a>,
+    pub arcs: Vec<Arc<'a>>,
+    /// `junctions[i]` maps the end of arc `i` to the start of arc `i + 1`.
+    pub junctions: Vec<Box<dyn Junction + Send + Sync + 'a>>,
+    /// Number of unknowns `k` (length of `z`).
+    pub n_unknowns: usize,
+    /// Integrator tolerances. Only the state is error-controlled unless
+    /// `control_sensitivities` is set.
+    pub options: Options,
+    /// Whether the sensitivities take part in the step-size control.
+    pub control_sensitivities: bool,
+}
+
+impl<'a> Problem<'a> {
+    /// One arc, no junctions.
+    pub fn single(
+        t0: f64,
+        initial: InitialState<'a>,
+        arc: Arc<'a>,
+        n_unknowns: usize,
+        options: Options,
+    ) -> Self {
+        Problem {
+            t0,
+            initial,
+            arcs: vec![arc],
+            junctions: Vec::new(),
+            n_unknowns,
+            options,
+            control_sensitivities: false,
+        }
+    }
+
+    /// Integrates every arc for unknowns `z`; with `sensitivities`, also the total
+    /// derivatives of every arc boundary (see the [module docs](super)).
+    pub fn shoot(&self, z: &[f64], sensitivities: bool) -> Result<Trajectory, ShootingError> {
+        self.shoot_observed(z, sensitivities, &mut ())
+    }
+
+    /// [`Problem::shoot`], with an observer per arc (for sampling the trajectory;
+    /// it sees the state only).
+    pub fn shoot_observed(
+        &self,
+        z: &[f64],
+        sensitivities: bool,
+        observer: &mut dyn ArcObserver,
+    ) -> Result<Trajectory, ShootingError> {
+        self.check(z)?;
+        let k = if sensitivities { self.n_unknowns } else { 0 };
+        let kz = self.n_unknowns;
+        let n0 = self.arcs[0].model.dim();
+        let mut y = vec![0.0; n0];
+        let mut dy_total = vec![0.0; n0 * k];
+        (self.initial)(z, &mut y, sensitivities.then_some(&mut dy_total[..]));
+        let mut t = self.t0;
+        let mut dt = vec![0.0; k];
+        let mut integrator = Dop853::new(self.options.clone());
+        let mut runs = Vec::with_capacity(self.arcs.len());
+
+        for (i, arc) in self.arcs.iter().enumerate() {
+            let n = arc.model.dim();
+            if y.len() != n {
+                return Err(ShootingError::Setup(format!(
+                    "arc {i} ({}) has dimension {n} but receives {} values",
+                    arc.model.name(),
+                    y.len()
+                )));
+            }
+            let mut p = arc.params.clone();
+            let mut f_start = vec![0.0; n];
+            propagate::rhs_at(arc, t, &y, &mut p, &mut f_start);
+            check_finite(&f_start, i, "right-hand side at the arc start")?;
+            // Fixed-time sensitivity at the start: S+ = Dy+ - F+ dt.
+            let mut w = vec![0.0; n + n * k];
+            w[..n].copy_from_slice(&y);
+            for r in 0..n {
+                for c in 0..k {
+                    w[n + r * k + c] = dy_total[r * k + c] - f_start[r] * dt[c];
+                }
+            }
+            let start = Boundary {
+                t,
+                y: y.clone(),
+                f: f_start,
+                dt: dt.clone(),
+                dy: dy_total.clone(),
+            };
+
+            let (t1, event) = match arc.end {
+                End::At(te) => (te, None),
+                End::Unknown(j) => (z[j], None),
+                End::Event {
+                    surface,
+                    direction,
+                    t_max,
+                } => (t_max, Some((surface, direction))),
+            };
+            if t1 < t && event.is_none() {
+                return Err(ShootingError::NegativeDuration {
+                    arc: i,
+                    t_start: t,
+                    t_end: t1,
+                });
+            }
+            integrator.options.controlled = if self.control_sensitivities {
+                None
+            } else {
+                Some(n)
+            };
+            let mut adapter = Adapter {
+                arc: i,
+                n,
+                inner: &mut *observer,
+            };
+            let out = propagate::propagate(
+                &mut integrator,
+                arc,
+                i,
+                t,
+                t1,
+                event,
+                &mut w,
+                k,
+                &mut adapter,
+            )?;
+            if event.is_some() && !out.event {
+                return Err(ShootingError::EventNotReached { arc: i, t_max: t1 });
+            }
+            let t_end = out.t;
+            let y_end = w[..n].to_vec();
+            check_finite(&w, i, "state or sensitivity")?;
+            let mut f_end = vec![0.0; n];
+            propagate::rhs_at(arc, t_end, &y_end, &mut p, &mut f_end);
+            check_finite(&f_end, i, "right-hand side at the arc end")?;
+
+            // dt/dz of the end, then Dy = S + F- dt.
+            let mut dt_end = vec![0.0; k];
+            if k > 0 {
+                let s = &w[n..];
+                match arc.end {
+                    End::At(_) => {}
+                    End::Unknown(j) => dt_end[j] = 1.0,
+                    End::Event { surface, .. } => {
+                        let mut grad = vec![0.0; n];
+                        let g_t = surface.gradient(arc.model, t_end, &y_end, &p, &mut grad);
+                        let g_dot = g_t + dot(&grad, &f_end);
+                        let scale = grad
+                            .iter()
+                            .zip(&f_end)
+                            .map(|(g, f)| (g * f).abs())
+                            .sum::<f64>()
+                            + g_t.abs();
+                        if !(g_dot.abs() > 1e-12 * scale) || !g_dot.is_finite() {
+                            return Err(ShootingError::TangentialEvent {
+                                arc: i,
+                                t: t_end,
+                                g_dot,
+                            });
+                        }
+                        for (c, d) in dt_end.iter_mut().enumerate() {
+                            let dg: f64 = (0..n).map(|r| grad[r] * s[r * k + c]).sum();
+                            *d = -dg / g_dot;
+                        }
+                    }
+                }
+            }
+            let mut dy_end = vec![0.0; n * k];
+            for r in 0..n {
+                for c in 0..k {
+                    dy_end[r * k + c] = w[n + r * k + c] + f_end[r] * dt_end[c];
+                }
+            }
+            runs.push(ArcRun {
+                start,
+                end: Boundary {
+                    t: t_end,
+                    y: y_end.clone(),
+                    f: f_end,
+                    dt: dt_end.clone(),
+                    dy: dy_end.clone(),
+                },
+                steps: out.stats.accepted,
+                evaluations: out.stats.evaluations,
+            });
+
+            // Junction to the next arc: Dy+ = J_y Dy- + J_t dt + J_z.
+            if let Some(junction) = self.junctions.get(i).filter(|_| i + 1 < self.arcs.len()) {
+                let m = junction.output_dim(n);
+                let mut y_next = vec![0.0; m];
+                junction.apply(t_end, &y_end, z, &mut y_next);
+                check_finite(&y_next, i, "junction value")?;
+                let mut dy_next = vec![0.0; m * k];
+                if k > 0 {
+                    let mut jy = vec![0.0; m * n];
+                    let mut jt = vec![0.0; m];
+                    let mut jz = vec![0.0; m * kz];
+                    junction.jacobian(t_end, &y_end, z, &mut jy, &mut jt, &mut jz);
+                    for r in 0..m {
+                        for c in 0..k {
+                            let mut v = jt[r] * dt_end[c] + jz[r * kz + c];
+                            for q in 0..n {
+                                v += jy[r * n + q] * dy_end[q * k + c];
+                            }
+                            dy_next[r * k + c] = v;
+                        }
+                    }
+                    check_finite(&dy_next, i, "junction Jacobian")?;
+                }
+                y = y_next;
+                dy_total = dy_next;
+            } else {
+                y = y_end;
+                dy_total = dy_end;
+            }
+            t = t_end;
+            dt = dt_end;
+        }
+        Ok(Trajectory {
+            arcs: runs,
+            k,
+            has_sensitivities: sensitivities,
+        })
+    }
+
+    fn check(&self, z: &[f64]) -> Result<(), ShootingError> {
+        let setup = |m: String| Err(ShootingError::Setup(m));
+        if self.arcs.is_empty() {
+            return setup("no arcs".into());
+        }
+        if self.junctions.len() + 1 < self.arcs.len() {
+            return setup(format!(
+                "{} arcs need {} junctions, got {}",
+                self.arcs.len(),
+                self.arcs.len() - 1,
+                self.junctions.len()
+            ));
+        }
+        if z.len() != self.n_unknowns {
+            return setup(format!(
+                "{} unknowns expected, got {}",
+                self.n_unknowns,
+                z.len()
+            ));
+        }
+        if z.iter().any(|v| !v.is_finite()) {
+            return setup("non-finite unknown".into());
+        }
+        for (i, arc) in self.arcs.iter().enumerate() {
+            if arc.params.len() != arc.model.n_params() {
+                return setup(format!(
+                    "arc {i} ({}) needs {} parameters, got {}",
+                    arc.model.name(),
+                    arc.model.n_params(),
+                    arc.params.len()
+                ));
+            }
+            if let End::Unknown(j) = arc.end {
+                if j >= self.n_unknowns {
+                    return setup(format!(
+                        "arc {i} ends at unknown {j}, but there are {}",
+                        self.n_unknowns
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn check_finite(v: &[f64], arc: usize, what: &'static str) -> Result<(), ShootingError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ShootingError::NonFinite { arc, what })
+    }
+}
