@@ -6,8 +6,12 @@
 //! boundary-value problem by Newton-Raphson shooting. It knows nothing of how a
 //! model was derived.
 
+pub mod check;
+pub mod integrate;
 pub mod model;
 pub mod newton;
+pub mod shooting;
+pub mod variational;
 
 pub use model::{
     ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,
