@@ -1,1 +1,8 @@
 //! Cross-crate tests live in `tests/tests/`; shared helpers here.
+
+/// Hand-written reference implementations of the papers' printed equations.
+pub mod de_veubeke;
+pub mod point;
+pub mod tm_x67886;
+pub mod tn_d5117;
+pub mod vec3;
