@@ -8,6 +8,7 @@
 
 pub mod check;
 pub mod integrate;
+pub mod check;
 pub mod model;
 pub mod newton;
 pub mod shooting;
