@@ -7,12 +7,8 @@
 //! model was derived.
 
 pub mod check;
-pub mod integrate;
-pub mod check;
 pub mod model;
 pub mod newton;
-pub mod shooting;
-pub mod variational;
 
 pub use model::{
     ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,
