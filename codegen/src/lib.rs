@@ -1,3 +1,44 @@
-//! `costate-codegen`: symbolic IR, exact derivatives, simplification, CSE, emission, audit printers.
+//! `costate-codegen`: symbolic IR, exact derivatives, simplification, CSE,
+//! Rust emission and audit printers.
+//!
+//! ```
+//! use costate_codegen::{Graph, Program, SymKind};
+//! use quote::quote;
+//!
+//! let mut g = Graph::new();
+//! let r = g.vector_symbol("r", SymKind::State);
+//! let n = g.norm(r);                       // sqrt(r . r)
+//! let s = g.sym("r[0]").unwrap();
+//! let d = g.derivative(n, s);              // r[0] / sqrt(r . r)
+//! let val = g.eval(d, &|sym| [3.0, 4.0, 0.0][sym.index()]);
+//! assert!((val - 0.6).abs() < 1e-15);
+//!
+//! let prog = Program::new(&g, &[n, d]);
+//! let body = prog.emit_f64(&|s| { let i = s.index(); quote!(y[#i]) }, &|i| quote!(out[#i]));
+//! assert!(body.to_string().contains("sqrt"));
+//! assert_eq!(prog.to_text(&[]).lines().count(), 3); // t0 = sqrt(...), out[0], out[1]
+//! ```
+//!
+//! Modules, one idea each: [`ir`] (the hash-consed arena), [`ops`] and
+//! [`vector`] (constructors), [`simplify`] (the rewrite rules and their domain
+//! argument), [`diff`], [`subst`], [`eval`], [`cse`] ([`Program`]), [`emit`],
+//! [`print`], [`count`].
 
+pub mod count;
+pub mod cse;
+pub mod diff;
+pub mod emit;
+pub mod eval;
+pub mod ir;
 pub mod model;
+pub mod ops;
+pub mod print;
+mod render;
+pub mod simplify;
+pub mod subst;
+pub mod vector;
+
+pub use count::OpCount;
+pub use cse::Program;
+pub use ir::{ExprId, Func, Graph, Node, Op2, Sym, SymKind};
+pub use vector::Vec3;

@@ -1,0 +1,231 @@
+//! Audit printers: plain text and LaTeX, one equation per line, the shared
+//! temporaries `t0, t1, ...` defined before their first use.
+
+use crate::cse::Program;
+use crate::ir::{Func, Op2, Sym};
+use crate::render::{Piece, Prec, Style};
+
+/// A number as text: shortest round-trip digits, scientific when very large or small.
+fn number(c: f64) -> String {
+    let a = c.abs();
+    if a != 0.0 && a.is_finite() && !(1e-4..1e6).contains(&a) {
+        format!("{c:e}")
+    } else {
+        format!("{c}")
+    }
+}
+
+fn wrap(p: Piece<String>, min: Prec, open: &str, close: &str) -> String {
+    if p.prec >= min {
+        p.out
+    } else {
+        format!("{open}{}{close}", p.out)
+    }
+}
+
+fn sign_prec(c: f64) -> Prec {
+    if c < 0.0 {
+        Prec::Unary
+    } else {
+        Prec::Atom
+    }
+}
+
+struct Text<'a>(&'a Program);
+
+impl Style for Text<'_> {
+    type Out = String;
+    fn constant(&self, c: f64) -> Piece<String> {
+        Piece::new(number(c), sign_prec(c))
+    }
+    fn sym(&self, s: Sym) -> Piece<String> {
+        Piece::new(self.0.sym_name(s).to_owned(), Prec::Atom)
+    }
+    fn temp(&self, k: usize) -> Piece<String> {
+        Piece::new(format!("t{k}"), Prec::Atom)
+    }
+    fn neg(&self, a: Piece<String>) -> Piece<String> {
+        Piece::new(format!("-{}", wrap(a, Prec::Power, "(", ")")), Prec::Unary)
+    }
+    fn powi(&self, a: Piece<String>, n: i32) -> Piece<String> {
+        let a = wrap(a, Prec::Atom, "(", ")");
+        let out = if n < 0 {
+            format!("{a}^({n})")
+        } else {
+            format!("{a}^{n}")
+        };
+        Piece::new(out, Prec::Power)
+    }
+    fn call(&self, f: Func, a: Piece<String>) -> Piece<String> {
+        let name = if f == Func::Sign { "sign" } else { f.name() };
+        Piece::new(format!("{name}({})", a.out), Prec::Atom)
+    }
+    fn bin(&self, op: Op2, a: Piece<String>, b: Piece<String>) -> Piece<String> {
+        let (sym, left, right) = match op {
+            Op2::Add => (" + ", Prec::Sum, Prec::Product),
+            Op2::Sub => (" - ", Prec::Sum, Prec::Product),
+            Op2::Mul => ("*", Prec::Product, Prec::Unary),
+            Op2::Div => ("/", Prec::Product, Prec::Unary),
+            _ => {
+                let name = match op {
+                    Op2::Powf => "pow",
+                    Op2::Atan2 => "atan2",
+                    Op2::Min => "min",
+                    _ => "max",
+                };
+                return Piece::new(format!("{name}({}, {})", a.out, b.out), Prec::Atom);
+            }
+        };
+        let a = wrap(a, left, "(", ")");
+        let b = wrap(b, right, "(", ")");
+        Piece::new(format!("{a}{sym}{b}"), left)
+    }
+}
+
+const GREEK: [&str; 24] = [
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi",
+    "omega", "varphi",
+];
+
+/// `lambda[0]` -> `\lambda_{0}`, `omega_max` -> `\omega_{\mathrm{max}}`, `gm` -> `\mathrm{gm}`.
+pub fn latex_name(name: &str) -> String {
+    let (base, index) = match name.split_once('[') {
+        Some((b, rest)) => (b, Some(rest.trim_end_matches(']'))),
+        None => (name, None),
+    };
+    let (head, tail) = match base.split_once('_') {
+        Some((h, t)) => (h, Some(t)),
+        None => (base, None),
+    };
+    let head = if GREEK.contains(&head.to_lowercase().as_str()) {
+        format!("\\{head}")
+    } else if head.chars().count() == 1 {
+        head.to_owned()
+    } else {
+        format!("\\mathrm{{{head}}}")
+    };
+    let subs: Vec<String> = tail
+        .map(|t| format!("\\mathrm{{{}}}", t.replace('_', "\\_")))
+        .into_iter()
+        .chain(index.map(str::to_owned))
+        .collect();
+    if subs.is_empty() {
+        head
+    } else {
+        format!("{head}_{{{}}}", subs.join(","))
+    }
+}
+
+fn latex_number(c: f64) -> String {
+    let s = number(c);
+    match s.split_once('e') {
+        Some((m, e)) => format!("{m} \\times 10^{{{e}}}"),
+        None => s,
+    }
+}
+
+struct Latex<'a>(&'a Program);
+
+impl Style for Latex<'_> {
+    type Out = String;
+    fn constant(&self, c: f64) -> Piece<String> {
+        let prec = if number(c).contains('e') {
+            Prec::Product
+        } else {
+            sign_prec(c)
+        };
+        Piece::new(latex_number(c), prec)
+    }
+    fn sym(&self, s: Sym) -> Piece<String> {
+        Piece::new(latex_name(self.0.sym_name(s)), Prec::Atom)
+    }
+    fn temp(&self, k: usize) -> Piece<String> {
+        Piece::new(format!("t_{{{k}}}"), Prec::Atom)
+    }
+    fn neg(&self, a: Piece<String>) -> Piece<String> {
+        let a = wrap(a, Prec::Product, "\\left(", "\\right)");
+        Piece::new(format!("-{a}"), Prec::Unary)
+    }
+    fn powi(&self, a: Piece<String>, n: i32) -> Piece<String> {
+        let a = wrap(a, Prec::Atom, "\\left(", "\\right)");
+        Piece::new(format!("{{{a}}}^{{{n}}}"), Prec::Power)
+    }
+    fn call(&self, f: Func, a: Piece<String>) -> Piece<String> {
+        let x = a.out;
+        let out = match f {
+            Func::Sqrt => format!("\\sqrt{{{x}}}"),
+            Func::Abs => format!("\\left|{x}\\right|"),
+            Func::Sign => format!("\\operatorname{{sign}}\\left({x}\\right)"),
+            Func::Asin | Func::Acos | Func::Atan => {
+                format!("\\arc{}\\left({x}\\right)", &f.name()[1..])
+            }
+            _ => format!("\\{}\\left({x}\\right)", f.name()),
+        };
+        Piece::new(out, Prec::Atom)
+    }
+    fn bin(&self, op: Op2, a: Piece<String>, b: Piece<String>) -> Piece<String> {
+        let paren = |p, min| wrap(p, min, "\\left(", "\\right)");
+        let out = match op {
+            Op2::Add | Op2::Sub => {
+                let s = if op == Op2::Add { "+" } else { "-" };
+                let (a, b) = (paren(a, Prec::Sum), paren(b, Prec::Product));
+                return Piece::new(format!("{a} {s} {b}"), Prec::Sum);
+            }
+            Op2::Mul => {
+                let (a, b) = (paren(a, Prec::Product), paren(b, Prec::Power));
+                return Piece::new(format!("{a} \\cdot {b}"), Prec::Product);
+            }
+            Op2::Div => format!("\\frac{{{}}}{{{}}}", a.out, b.out),
+            Op2::Powf => {
+                let a = paren(a, Prec::Atom);
+                return Piece::new(format!("{{{a}}}^{{{}}}", b.out), Prec::Power);
+            }
+            Op2::Atan2 => format!(
+                "\\operatorname{{atan2}}\\left({}, {}\\right)",
+                a.out, b.out
+            ),
+            Op2::Min => format!("\\min\\left({}, {}\\right)", a.out, b.out),
+            Op2::Max => format!("\\max\\left({}, {}\\right)", a.out, b.out),
+        };
+        Piece::new(out, Prec::Atom)
+    }
+}
+
+impl Program {
+    /// Plain text: `tK = ...` for every temporary, then `name = ...` for every
+    /// output (`out[i]` where `output_names` has no entry).
+    pub fn to_text(&self, output_names: &[String]) -> String {
+        let (temps, outs) = self.statements(&Text(self));
+        let mut s = String::new();
+        for (k, e) in temps {
+            s += &format!("t{k} = {e}\n");
+        }
+        for (i, e) in outs {
+            let name = output_names.get(i).cloned().unwrap_or(format!("out[{i}]"));
+            s += &format!("{name} = {e}\n");
+        }
+        s
+    }
+
+    /// LaTeX `aligned` block, one equation per line. Output names that look like
+    /// symbol names (`v[0]`, `lam_r`) are typeset like symbols, others verbatim.
+    pub fn to_latex(&self, output_names: &[String]) -> String {
+        let (temps, outs) = self.statements(&Latex(self));
+        let mut s = String::from("\\begin{aligned}\n");
+        for (k, e) in temps {
+            s += &format!("t_{{{k}}} &= {e} \\\\\n");
+        }
+        for (i, e) in outs {
+            let name = match output_names.get(i) {
+                Some(n) if n.chars().all(|c| c.is_alphanumeric() || "_[]".contains(c)) => {
+                    latex_name(n)
+                }
+                Some(n) => n.clone(),
+                None => format!("\\mathrm{{out}}_{{{i}}}"),
+            };
+            s += &format!("{name} &= {e} \\\\\n");
+        }
+        s + "\\end{aligned}\n"
+    }
+}
