@@ -7,8 +7,10 @@
 //! model was derived.
 
 pub mod check;
+pub mod integrate;
 pub mod model;
 pub mod newton;
+pub mod variational;
 
 pub use model::{
     ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,

@@ -1,0 +1,25 @@
+//! The right-hand side of a first-order system `y' = f(t, y)`.
+
+/// A first-order system `y' = f(t, y)` of a fixed length known to the caller.
+///
+/// `rhs` writes every entry of `dy` and should allocate nothing: it is called a
+/// dozen times per integration step. It takes `&mut self` so that a system can
+/// keep scratch buffers (for example the parameter vector a [`Model`] needs,
+/// whose input slots are refreshed before each evaluation).
+///
+/// Any `FnMut(f64, &[f64], &mut [f64])` closure is a system.
+///
+/// [`Model`]: crate::Model
+pub trait OdeSystem {
+    /// Writes `f(t, y)` into `dy` (`dy.len() == y.len()`).
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]);
+}
+
+impl<F> OdeSystem for F
+where
+    F: FnMut(f64, &[f64], &mut [f64]),
+{
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self(t, y, dy)
+    }
+}

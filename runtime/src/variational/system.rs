@@ -1,0 +1,55 @@
+//! A [`Model`] with its variational equations as a plain [`OdeSystem`].
+
+use super::Inputs;
+use crate::integrate::OdeSystem;
+use crate::Model;
+
+/// `z = [y, S]` with `S` a `dim x cols` matrix stored column by column:
+/// `y' = F(t, y, p)`, `S_c' = J(t, y, p) S_c` for the first
+/// `cols - param_cols.len()` columns and `S_c' = J S_c + dF/dp_j` for the
+/// columns that follow, `j = param_cols[c - n_dir]`.
+pub(crate) struct VariationalSystem<'a, M: Model + ?Sized, I: Inputs + ?Sized> {
+    pub model: &'a M,
+    pub inputs: &'a mut I,
+    pub p: &'a mut [f64],
+    /// `dim * dim`, row-major (the model's layout).
+    pub jac: &'a mut [f64],
+    /// `dim * n_params`, row-major.
+    pub pjac: &'a mut [f64],
+    pub dim: usize,
+    pub cols: usize,
+    pub param_cols: &'a [usize],
+}
+
+impl<M: Model + ?Sized, I: Inputs + ?Sized> OdeSystem for VariationalSystem<'_, M, I> {
+    fn rhs(&mut self, t: f64, z: &[f64], dz: &mut [f64]) {
+        let dim = self.dim;
+        self.inputs.fill(t, self.p);
+        let (y, s) = z.split_at(dim);
+        let (dy, ds) = dz.split_at_mut(dim);
+        if self.cols == 0 {
+            self.model.rhs(t, y, self.p, dy);
+            return;
+        }
+        self.model.rhs_and_jacobian(t, y, self.p, dy, self.jac);
+        let n_dir = self.cols - self.param_cols.len();
+        if !self.param_cols.is_empty() {
+            self.model.param_jacobian(t, y, self.p, self.pjac);
+        }
+        let np = self.p.len();
+        for c in 0..self.cols {
+            let sc = &s[c * dim..(c + 1) * dim];
+            let dsc = &mut ds[c * dim..(c + 1) * dim];
+            for (i, d) in dsc.iter_mut().enumerate() {
+                let row = &self.jac[i * dim..(i + 1) * dim];
+                *d = row.iter().zip(sc).map(|(a, b)| a * b).sum();
+            }
+            if c >= n_dir {
+                let j = self.param_cols[c - n_dir];
+                for (i, d) in dsc.iter_mut().enumerate() {
+                    *d += self.pjac[i * np + j];
+                }
+            }
+        }
+    }
+}
