@@ -212,3 +212,28 @@ fn tm_x67886_b1_b3_are_the_canonical_equations_of_b2() {
         assert_close("space tug rhs", &tug::rhs(&y, &p), &want, 2e-6);
     }
 }
+
+#[test]
+fn de_veubeke_kepler_h0_in_polar_variables_becomes_1_10() {
+    // The polar H0 of `polar_hamiltonian` (not printed in the paper) mapped to the
+    // orbital variables by (1.1), (1.3), (1.4)-(1.7) must be (1.10),
+    // H0 = -z u_theta^2 L, with L from (1.5).
+    for (th, z, ca, cb, lz, la, lb, lth) in [
+        (0.7, 0.95, 0.12, -0.05, -0.8, 0.6, 0.25, 0.3),
+        (2.9, 1.1, -0.3, 0.2, 0.4, -0.7, 1.3, -0.6),
+    ] {
+        let u_theta = z + ca * f64::cos(th) + cb * f64::sin(th); // (1.17)
+        let r = 1.0 / (z * u_theta); // (1.1)
+        let u_r = ca * f64::sin(th) - cb * f64::cos(th); // (1.3)
+        let lc = la * f64::cos(th) + lb * f64::sin(th);
+        let lam_r = (-lz + lc) / (r * r * u_theta); // (1.4)
+        let lam_ur = la * f64::sin(th) - lb * f64::cos(th); // (1.6)
+        let lam_ut = -z / u_theta * lz + (1.0 + z / u_theta) * lc; // (1.7)
+        let l = ca * lb - cb * la - lth; // (1.5)
+                                         // xi = 0 leaves H0 alone.
+        let y = [r, th, u_r, u_theta, 1.0, lam_r, lth, lam_ur, lam_ut, 0.0];
+        let h0 = dv::polar_hamiltonian(&y, 0.1, 0.6, 0.0);
+        let want = -z * u_theta * u_theta * l; // (1.10)
+        assert!((h0 - want).abs() < 1e-13, "H0 {h0} vs (1.10) {want}");
+    }
+}
