@@ -4,7 +4,9 @@
 mod common;
 
 use common::kepler::{angular_momentum, energy, period};
-use costate_runtime::integrate::{Direction, Dop853, Event, Options, Stop};
+use costate_runtime::integrate::{
+    Direction, Dop853, Event, Flow, Observer, Options, StepView, Stop,
+};
 
 const GM: f64 = 1.0;
 
@@ -97,18 +99,15 @@ fn energy_and_angular_momentum_conserved_over_ten_orbits() {
         worst_e: &'a mut f64,
         worst_h: &'a mut f64,
     }
-    impl costate_runtime::integrate::Observer for Watch<'_> {
-        fn on_step(
-            &mut self,
-            step: &costate_runtime::integrate::StepView<'_>,
-        ) -> costate_runtime::integrate::Flow {
+    impl Observer for Watch<'_> {
+        fn on_step(&mut self, step: &StepView<'_>) -> Flow {
             let e = energy(GM, step.y);
             let h = angular_momentum(step.y);
             *self.worst_e = self.worst_e.max((e - self.e0).abs());
-            for i in 0..3 {
-                *self.worst_h = self.worst_h.max((h[i] - self.h0[i]).abs());
+            for (hi, h0i) in h.iter().zip(&self.h0) {
+                *self.worst_h = self.worst_h.max((hi - h0i).abs());
             }
-            costate_runtime::integrate::Flow::Continue
+            Flow::Continue
         }
     }
     let mut watch = Watch {

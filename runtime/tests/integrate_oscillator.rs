@@ -212,3 +212,58 @@ fn rk4_matches_closed_form_with_fourth_order_error() {
     assert!((order - 4.0).abs() < 0.1, "RK4 order {order}");
     assert!(e2 < 1e-7);
 }
+
+#[test]
+fn backward_events_are_reported_in_backward_time_order() {
+    // From t = 10 back to 0, the zeros of x are met in decreasing order.
+    let d = (0.5 / W).atan2(1.0);
+    let zero = |k: i32| (d + PI / 2.0 + k as f64 * PI) / W;
+    struct Log(Vec<(usize, f64)>);
+    impl Observer for Log {
+        fn on_event(&mut self, index: usize, t: f64, _y: &[f64]) -> Flow {
+            self.0.push((index, t));
+            Flow::Continue
+        }
+    }
+    let mut y = exact(10.0);
+    let mut integ = Dop853::new(Options::new(1e-13, 1e-13));
+    // Large steps, so several crossings of different events share a step.
+    integ.options.h_init = Some(2.0);
+    let mut events = [
+        Event::new(|_t, y: &[f64]| y[0]).terminal(false),
+        Event::new(|t, _y: &[f64]| t - 4.321).terminal(false),
+    ];
+    let mut log = Log(Vec::new());
+    let out = integ
+        .integrate(&mut oscillator, 10.0, 0.0, &mut y, &mut events, &mut log)
+        .unwrap();
+    assert_eq!(out.stop, Stop::Reached);
+    let mut expected: Vec<(usize, f64)> = (0..)
+        .map(zero)
+        .take_while(|&t| t < 10.0)
+        .map(|t| (0, t))
+        .collect();
+    expected.push((1, 4.321));
+    expected.sort_by(|a, b| b.1.total_cmp(&a.1));
+    assert_eq!(log.0.len(), expected.len());
+    for (got, want) in log.0.iter().zip(&expected) {
+        assert_eq!(got.0, want.0);
+        assert!((got.1 - want.1).abs() < 1e-12, "{got:?} vs {want:?}");
+    }
+    let ex = exact(0.0);
+    assert!((y[0] - ex[0]).abs() < 1e-10);
+}
+
+#[test]
+fn event_exactly_at_the_end_point_stops_there() {
+    let mut y = exact(0.0);
+    let mut integ = Dop853::new(Options::new(1e-12, 1e-12));
+    let mut events = [Event::new(|t, _y: &[f64]| t - 2.5).rising()];
+    let out = integ
+        .integrate(&mut oscillator, 0.0, 2.5, &mut y, &mut events, &mut ())
+        .unwrap();
+    assert_eq!(out.stop, Stop::Event { index: 0 });
+    assert_eq!(out.t, 2.5);
+    let ex = exact(2.5);
+    assert!((y[0] - ex[0]).abs() < 1e-10);
+}

@@ -231,3 +231,73 @@ fn shape_errors_are_typed() {
         .is_err());
     assert!(Propagator::new(&Kepler, &P, Options::new(-1.0, 1.0)).is_err());
 }
+
+#[test]
+fn backward_stm_inverts_forward_stm() {
+    let t1 = 3.0;
+    let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13)).unwrap();
+    let mut y = y0();
+    let mut fwd = vec![0.0; 144];
+    prop.propagate_stm(0.0, t1, &mut y, &mut fwd, &mut [])
+        .unwrap();
+    let mut back = vec![0.0; 144];
+    prop.propagate_stm(t1, 0.0, &mut y, &mut back, &mut [])
+        .unwrap();
+    let start = y0();
+    for i in 0..12 {
+        assert!((y[i] - start[i]).abs() < 1e-11, "state {i} did not return");
+    }
+    // back * fwd = I (column-major products).
+    let mut worst: f64 = 0.0;
+    for c in 0..12 {
+        for r in 0..12 {
+            let v: f64 = (0..12).map(|k| back[k * 12 + r] * fwd[c * 12 + k]).sum();
+            worst = worst.max((v - if r == c { 1.0 } else { 0.0 }).abs());
+        }
+    }
+    assert!(worst < 1e-9, "back * fwd - I = {worst:e}");
+}
+
+#[test]
+fn sensitivity_control_with_vector_state_tolerances() {
+    use costate_runtime::integrate::Tol;
+    let opts = Options::new(1.0, 1.0)
+        .with_tolerances(Tol::Vector(vec![1e-12; 12]), Tol::Vector(vec![1e-12; 12]));
+    let mut prop = Propagator::new(&Kepler, &P, opts)
+        .unwrap()
+        .with_sensitivity_control(SensitivityControl::Include {
+            rtol: 1e-12,
+            atol: 1e-12,
+        });
+    let mut y = y0();
+    let mut phi = vec![0.0; 144];
+    let out = prop
+        .propagate_stm(0.0, 2.0, &mut y, &mut phi, &mut [])
+        .unwrap();
+    let mut y_fd = [0.0; 12];
+    let mut phi_fd = vec![0.0; 144];
+    prop.finite_differences(
+        0.0,
+        2.0,
+        &y0(),
+        None,
+        &[],
+        Differences::central4(2e-4),
+        &mut [],
+        &mut y_fd,
+        &mut phi_fd,
+    )
+    .unwrap();
+    let digits = significant_digits(&phi, &phi_fd, 1e-3);
+    assert!(
+        digits > 7.5,
+        "{digits} digits after {} steps",
+        out.stats.accepted
+    );
+    // The tolerance vectors survive the swap: a second call takes the same steps.
+    let mut y2 = y0();
+    let out2 = prop
+        .propagate_stm(0.0, 2.0, &mut y2, &mut phi, &mut [])
+        .unwrap();
+    assert_eq!(out.stats, out2.stats);
+}

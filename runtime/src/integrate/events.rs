@@ -94,15 +94,6 @@ impl std::fmt::Debug for Event<'_> {
     }
 }
 
-/// A located event.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct EventHit {
-    /// Index into the events slice.
-    pub index: usize,
-    /// Located time.
-    pub t: f64,
-}
-
 /// Brent's method (Brent 1973, `zeroin`) for a root of `f` between `a` and
 /// `b`, where `fa` and `fb` have opposite signs (or one is zero). Converges
 /// until the bracket is a few ulps of `t` wide, so the located time is as

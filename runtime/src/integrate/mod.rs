@@ -59,7 +59,7 @@ pub mod tableau;
 pub use dense::DenseOutput;
 pub use dop853::{Dop853, Outcome, Stats, Stop};
 pub use error::IntegrationError;
-pub use events::{Direction, Event, EventHit};
+pub use events::{Direction, Event};
 pub use observer::{Flow, Observer, Sampler, StepView};
 pub use options::{Options, Tol};
 pub use rk4::Rk4;
