@@ -10,6 +10,7 @@ pub mod check;
 pub mod integrate;
 pub mod model;
 pub mod newton;
+pub mod shooting;
 pub mod variational;
 
 pub use model::{

@@ -1,6 +1,7 @@
 //! Boundary conditions: the residuals of a shooting problem.
 
 use crate::newton::Residual;
+use crate::Model;
 
 /// Where along the trajectory a condition is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +56,25 @@ impl<'a> Condition<'a> {
                 d.y[slot] = 1.0;
             }
             y[slot] - target
+        })
+    }
+
+    /// A declared [`Model::function`] of `model` (a generated boundary function,
+    /// with its generated gradient) at parameters `params`, equal to `target`.
+    pub fn function(
+        name: impl Into<String>,
+        scale: f64,
+        at: Point,
+        model: &'a dyn Model,
+        k: usize,
+        params: Vec<f64>,
+        target: f64,
+    ) -> Self {
+        Condition::new(name, scale, at, move |t, y, _z, d| {
+            if let Some(d) = d {
+                d.t = model.function_gradient(k, t, y, &params, d.y);
+            }
+            model.function(k, t, y, &params) - target
         })
     }
 }

@@ -163,7 +163,7 @@ impl<'a> Problem<'a> {
                             .map(|(g, f)| (g * f).abs())
                             .sum::<f64>()
                             + g_t.abs();
-                        if !(g_dot.abs() > 1e-12 * scale) || !g_dot.is_finite() {
+                        if !g_dot.is_finite() || g_dot.abs() <= 1e-12 * scale {
                             return Err(ShootingError::TangentialEvent {
                                 arc: i,
                                 t: t_end,

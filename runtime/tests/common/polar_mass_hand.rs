@@ -65,7 +65,7 @@ const CONTROLS: &[ControlInfo] = &[ControlInfo {
     name: "phi",
     shape: Shape::Scalar,
 }];
-/// `radial_velocity = u` and `circular_gap = v - sqrt(gm/r)`: the terminal
+/// `radial_velocity = u` and `circular = v - sqrt(gm/r)`: the terminal
 /// conditions of the max-radius transfer.
 const FUNCTIONS: &[FunctionInfo] = &[
     FunctionInfo {
@@ -73,7 +73,7 @@ const FUNCTIONS: &[FunctionInfo] = &[
         kind: FunctionKind::Boundary,
     },
     FunctionInfo {
-        name: "circular_gap",
+        name: "circular",
         kind: FunctionKind::Boundary,
     },
 ];
