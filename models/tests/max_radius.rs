@@ -1,0 +1,214 @@
+//! Acceptance tests of the `max-radius` mission (Bryson & Ho §2.5).
+
+#[path = "../../runtime/tests/common/polar_mass_hand.rs"]
+mod polar_mass_hand;
+
+use costate_models::missions::max_radius::MaxRadius;
+use costate_models::missions::Mission;
+use costate_runtime::newton::System;
+use costate_runtime::shooting::PartialsMode;
+use costate_runtime::Model;
+
+static HAND: polar_mass_hand::PolarMassHand = polar_mass_hand::PolarMassHand;
+
+/// The mission under test: the registered (generated) `polar_mass` when there is
+/// one, else the hand-written reference.
+fn mission() -> MaxRadius {
+    match costate_models::registry::find("polar_mass") {
+        Some(m) => MaxRadius::new(m),
+        None => MaxRadius::new(&HAND),
+    }
+}
+
+/// Bryson and Ho's figure 2.5.2 gives r(tf) = 1.525 (three decimals printed).
+const R_TF_PUBLISHED: f64 = 1.525;
+
+#[test]
+fn converges_from_the_generic_guess_to_the_published_radius() {
+    let m = mission();
+    let (outcome, table) = m.solve().unwrap();
+    assert!(outcome.converged, "{}", outcome.report);
+    assert!(outcome.residual_norm < 1e-10, "{}", outcome.residual_norm);
+    let r_tf = outcome.figure("r_tf").unwrap();
+    assert!((r_tf - R_TF_PUBLISHED).abs() < 5e-4, "r(tf) = {r_tf}");
+    // The terminal orbit is circular and the mass is what the burn leaves.
+    assert!(outcome.figure("u_tf").unwrap().abs() < 1e-10);
+    assert!((outcome.figure("v_tf").unwrap() - (1.0 / r_tf).sqrt()).abs() < 1e-10);
+    assert!((outcome.figure("m_tf").unwrap() - (1.0 - 0.0749 * 3.32)).abs() < 1e-10);
+    let table = table.unwrap();
+    assert_eq!(table.rows[0][0], 0.0);
+    assert!((table.rows.last().unwrap()[0] - 3.32).abs() < 1e-12);
+    assert!(outcome.report.contains("converged"));
+}
+
+#[test]
+fn hamiltonian_is_constant_along_the_converged_trajectory() {
+    let m = mission();
+    let (outcome, sys, z) = m.run().unwrap();
+    assert!(outcome.converged);
+    let table = m.table(&sys, &z, 8).unwrap();
+    let h = table.column("hamiltonian").unwrap();
+    assert!(h.len() > 50, "{} samples", h.len());
+    let drift = h.iter().fold(0.0f64, |a, v| a.max((v - h[0]).abs()));
+    assert!(drift < 1e-10, "H drift {drift:e} (H = {})", h[0]);
+    assert!(h[0].abs() > 1e-3, "H should be a nontrivial constant");
+}
+
+/// splitmix64: a fixed-seed generator, so the 20 guesses are the same on every run.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn twenty_guesses_perturbed_by_up_to_twenty_percent_mostly_converge() {
+    let base = mission();
+    let (outcome, _, z) = base.run().unwrap();
+    assert!(outcome.converged);
+    let mut rng = SplitMix(20261213);
+    let mut converged = 0;
+    let mut r_values = Vec::new();
+    for _ in 0..20 {
+        let mut m = mission();
+        for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
+            *g = zi * (1.0 + 0.2 * (2.0 * rng.next() - 1.0));
+        }
+        let (o, _, _) = m.run().unwrap();
+        if o.converged {
+            converged += 1;
+            r_values.push(o.figure("r_tf").unwrap());
+        }
+    }
+    assert!(converged >= 18, "{converged} of 20 converged");
+    let r0 = outcome.figure("r_tf").unwrap();
+    for r in r_values {
+        assert!(
+            (r - r0).abs() < 1e-9,
+            "converged to a different solution: {r} vs {r0}"
+        );
+    }
+}
+
+#[test]
+fn integrated_partials_match_central_differences_of_whole_trajectories() {
+    let m = mission();
+    let (_, _, z_star) = m.run().unwrap();
+    for z in [m.settings.guess.to_vec(), z_star] {
+        let mut sys = m.system().unwrap();
+        let mut r = vec![0.0; 4];
+        let mut ji = vec![0.0; 16];
+        sys.evaluate(&z, &mut r, Some(&mut ji)).unwrap();
+        let mut jd = vec![0.0; 16];
+        sys.jacobian_by_differences(&z, 1e-5, &mut jd).unwrap();
+        let size = ji.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..16 {
+            // Six significant digits relative to the Jacobian's size.
+            assert!(
+                (ji[i] - jd[i]).abs() < 1e-6 * size,
+                "entry {i}: {} vs {}",
+                ji[i],
+                jd[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn central_difference_partials_also_converge_here_but_take_more_shots() {
+    let mut m = mission();
+    let (a, sa, _) = m.run().unwrap();
+    m.partials = PartialsMode::CentralDifference {
+        relative_step: 1e-6,
+    };
+    let (b, sb, _) = m.run().unwrap();
+    assert!(a.converged && b.converged, "{}\n{}", a.report, b.report);
+    assert!((a.figure("r_tf").unwrap() - b.figure("r_tf").unwrap()).abs() < 1e-9);
+    assert!(sb.shots > 2 * sa.shots, "{} vs {}", sb.shots, sa.shots);
+}
+
+#[test]
+fn json_has_the_contract_shape() {
+    let (outcome, _) = mission().solve().unwrap();
+    let j = outcome.to_json();
+    assert_eq!(j["mission"], "max-radius");
+    assert_eq!(j["converged"], true);
+    assert!(j["iterations"].as_u64().unwrap() >= 1);
+    assert!(j["residual_norm"].as_f64().unwrap() < 1e-10);
+    for n in ["lam_r0", "lam_u0", "lam_v0", "lam_m0"] {
+        assert!(j["unknowns"][n].is_number(), "{n}");
+    }
+    assert!((j["figures"]["r_tf"].as_f64().unwrap() - R_TF_PUBLISHED).abs() < 5e-4);
+    assert!(j.get("error").is_none());
+}
+
+#[test]
+fn a_failed_iteration_is_an_unconverged_outcome_with_a_reason() {
+    let mut m = mission();
+    m.newton.max_iterations = 2;
+    let (o, _) = m.solve().unwrap();
+    assert!(!o.converged);
+    let j = o.to_json();
+    assert_eq!(j["converged"], false);
+    assert!(
+        j["error"]
+            .as_str()
+            .unwrap()
+            .contains("no convergence in 2 iterations"),
+        "{j}"
+    );
+    // Zero thrust: the costates do not reach the orbit conditions at all.
+    let mut m = mission();
+    m.set("thrust", 0.0).unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(!o.converged, "{}", o.report);
+    assert!(o.error.is_some());
+}
+
+#[test]
+fn parameters_change_the_answer_and_bad_values_are_refused() {
+    let mut m = mission();
+    m.set("thrust", 0.1).unwrap();
+    m.set("tf", 4.0).unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{}", o.report);
+    let r = o.figure("r_tf").unwrap();
+    assert!(r > 1.2 && (r - R_TF_PUBLISHED).abs() > 1e-3, "{r}");
+
+    let mut m = mission();
+    assert!(m
+        .set("bogus", 1.0)
+        .unwrap_err()
+        .contains("no parameter `bogus`"));
+    assert!(m.set("thrust", f64::NAN).is_err());
+    assert!(m.set("m0", -1.0).is_err());
+    assert!(m.set("tf", 20.0).unwrap_err().contains("mass runs out"));
+    assert_eq!(
+        m.settings.tf, 3.32,
+        "a refused value leaves the setting unchanged"
+    );
+    assert!(m
+        .parameters()
+        .iter()
+        .any(|p| p.name == "mdot" && p.value == 0.0749));
+}
+
+#[test]
+fn hand_reference_and_registered_model_agree() {
+    let Some(gen) = costate_models::registry::find("polar_mass") else {
+        return;
+    };
+    let y = [1.1, 0.3, 0.05, 0.9, 0.8, -1.2, 0.0, 0.7, 1.3, 0.2];
+    let p = [1.0, 0.1405, 0.0749];
+    let (mut a, mut b) = (vec![0.0; 10], vec![0.0; 10]);
+    HAND.rhs(0.0, &y, &p, &mut a);
+    gen.rhs(0.0, &y, &p, &mut b);
+    for i in 0..10 {
+        assert!((a[i] - b[i]).abs() < 1e-14, "rhs[{i}] {} vs {}", a[i], b[i]);
+    }
+}
