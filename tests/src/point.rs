@@ -133,3 +133,19 @@ pub fn fd_jacobian(f: &dyn Fn(&[f64]) -> Vec<f64>, y: &[f64]) -> Vec<Vec<f64>> {
 pub fn fd_gradient(f: &dyn Fn(&[f64]) -> f64, y: &[f64]) -> Vec<f64> {
     fd_jacobian(&|x: &[f64]| vec![f(x)], y).remove(0)
 }
+
+/// Assert `got` equals `want` to `rel` times the largest entry of `want`: the
+/// comparison for finite-difference estimates, whose error scales with the
+/// size of the whole row rather than of each entry.
+pub fn assert_close_to_scale(label: &str, got: &[f64], want: &[f64], rel: f64) {
+    assert_eq!(got.len(), want.len(), "{label}: lengths differ");
+    let scale = want.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        let tol = rel * scale;
+        assert!(
+            (g - w).abs() <= tol,
+            "{label}[{i}]: got {g:e}, finite differences {w:e} (difference {:e}, tolerance {tol:e})",
+            (g - w).abs()
+        );
+    }
+}

@@ -1,0 +1,6 @@
+//! Models in Cartesian 3D variables: TN D-5117 launch phases, TM X-67886 space tug.
+
+pub mod launch_regular_free;
+pub mod launch_regular_planar;
+pub mod launch_singular_planar;
+pub mod space_tug;
