@@ -386,3 +386,83 @@ fn event_never_reached_and_negative_duration_are_errors() {
     let e = problem.shoot(&[-1.0, 0.5, 1.2, 0.1], false).unwrap_err();
     assert!(matches!(e, ShootingError::Setup(_)), "{e}");
 }
+
+/// A parameter that is a Newton unknown (the thrust of the first arc, which
+/// ends on an event, so the surface crossing moves with it too), then a
+/// second arc whose end time is an unknown.
+#[test]
+fn parameter_unknowns() {
+    let g = RadiusAbove(1.05);
+    let mut problem = Problem::single(
+        0.0,
+        initial(),
+        Arc::new(
+            &PM,
+            THRUST.to_vec(),
+            End::Event {
+                surface: Surface::Custom(&g),
+                direction: Direction::Rising,
+                t_max: 10.0,
+            },
+        )
+        .with_param_unknown(1, 4),
+        6,
+        options(),
+    );
+    problem
+        .arcs
+        .push(Arc::new(&PM, vec![1.0, 0.05, 0.02], End::Unknown(5)).with_param_unknown(2, 4));
+    problem.junctions.push(Box::new(Select::identity(10)));
+    let z = [-1.0, 0.5, 1.2, 0.1, 0.12, 2.5];
+    let traj = problem.shoot(&z, true).unwrap();
+    assert!(
+        traj.arcs[0].end.dt[4].abs() > 1e-2,
+        "thrust must move the event"
+    );
+    assert_matches_differences(&problem, &z, 1e-5);
+}
+
+/// Time-dependent inputs: the thrust follows `T(t) = 0.1405 (1 + 0.5 sin 2t)`
+/// through the input hook, on an arc that ends on an event and one that ends at
+/// an unknown time.
+#[test]
+fn time_dependent_inputs() {
+    let thrust = |t: f64, p: &mut [f64]| p[1] = 0.1405 * (1.0 + 0.5 * (2.0 * t).sin());
+    let g = RadiusAbove(1.05);
+    let mut problem = Problem::single(
+        0.0,
+        initial(),
+        Arc::new(
+            &PM,
+            THRUST.to_vec(),
+            End::Event {
+                surface: Surface::Custom(&g),
+                direction: Direction::Rising,
+                t_max: 10.0,
+            },
+        )
+        .with_inputs(&thrust),
+        5,
+        options(),
+    );
+    problem
+        .arcs
+        .push(Arc::new(&PM, THRUST.to_vec(), End::Unknown(4)).with_inputs(&thrust));
+    problem.junctions.push(Box::new(Select::identity(10)));
+    let z = [-1.0, 0.5, 1.2, 0.1, 2.5];
+    let with = problem.shoot(&z, false).unwrap();
+    let mut constant = Problem::single(
+        0.0,
+        initial(),
+        Arc::new(&PM, THRUST.to_vec(), End::At(1.0)),
+        5,
+        options(),
+    );
+    constant.arcs[0].end = problem.arcs[0].end;
+    let without = constant.shoot(&z, false).unwrap();
+    assert!(
+        (with.arcs[0].end.t - without.arcs[0].end.t).abs() > 1e-3,
+        "the input must matter"
+    );
+    assert_matches_differences(&problem, &z, 1e-5);
+}

@@ -4,9 +4,10 @@ use crate::integrate::Direction;
 use crate::Model;
 
 /// Time-dependent inputs (such as the thrust acceleration `a(t)` of a staged
-/// vehicle): writes the model's input slots (the tail of `p`, after the
-/// constants; see [`crate::model`]) for time `t`. Called before every
-/// right-hand-side evaluation, so it must not allocate.
+/// vehicle): writes the model's input slots of the whole parameter vector `p`
+/// for time `t` (the [`crate::variational::Inputs`] convention; the constants
+/// must be left alone). Called before every right-hand-side evaluation, so it
+/// must not allocate.
 pub type Inputs<'a> = &'a (dyn Fn(f64, &mut [f64]) + Send + Sync);
 
 /// A scalar function `g(t, y, p)` that ends an arc when it crosses zero, when it
@@ -73,6 +74,9 @@ pub struct Arc<'a> {
     /// overwritten by `inputs` before each evaluation.
     pub params: Vec<f64>,
     pub inputs: Option<Inputs<'a>>,
+    /// Parameters that are Newton unknowns: `(slot in p, unknown index)`.
+    /// Their sensitivity columns are forced by `dF/dp` on this arc.
+    pub param_unknowns: Vec<(usize, usize)>,
     pub end: End<'a>,
 }
 
@@ -82,6 +86,7 @@ impl<'a> Arc<'a> {
             model,
             params,
             inputs: None,
+            param_unknowns: Vec::new(),
             end,
         }
     }
@@ -91,14 +96,9 @@ impl<'a> Arc<'a> {
         self
     }
 
-    /// Index of the first input slot in `p`.
-    pub(crate) fn first_input(&self) -> usize {
-        use crate::ParamKind;
-        self.model
-            .parameters()
-            .iter()
-            .filter(|q| q.kind == ParamKind::Constant)
-            .map(|q| q.shape.len())
-            .sum()
+    /// Makes parameter `slot` of this arc equal to unknown `z[unknown]`.
+    pub fn with_param_unknown(mut self, slot: usize, unknown: usize) -> Self {
+        self.param_unknowns.push((slot, unknown));
+        self
     }
 }

@@ -14,7 +14,12 @@
 //! # How sensitivities cross arc boundaries
 //!
 //! Inside an arc the fixed-time sensitivity `S = dy/dz` obeys the variational
-//! equations `S' = A S` with `A = dF/dy` (the model's closed-loop Jacobian).
+//! equations `S' = A S` with `A = dF/dy` (the model's closed-loop Jacobian),
+//! plus the forcing `dF/dp` in the column of an unknown that is a parameter of
+//! the arc ([`Arc::with_param_unknown`]); the
+//! [`variational::Propagator`](crate::variational::Propagator) integrates them
+//! with the state, error control on the state only unless
+//! [`Problem::control_sensitivities`] is set.
 //! At the end time `t_e(z)` of an arc the total derivative of the state there is
 //!
 //! `Dy_e = S(t_e) + F^-(t_e) Dt_e`,
@@ -23,7 +28,12 @@
 //! unknown `z_j`, and, for an event `g(t, y) = 0` (TN D-5117, the `delta t_f`
 //! of (B14)),
 //!
-//! `Dt_e = -(dg/dy . S(t_e)) / g'`, with `g' = dg/dt + dg/dy . F^-`.
+//! `Dt_e = -(dg/dy . S(t_e)) / g'`, with `g' = dg/dt + dg/dy . F^-`
+//!
+//! (plus `-(dg/dp dp/dz) / g'` when a parameter of the arc is an unknown; model
+//! functions carry no parameter gradient, so that one term is a central
+//! difference of `g` in `p`). A grazing crossing (`g'` zero to rounding) is
+//! [`ShootingError::TangentialEvent`].
 //!
 //! A junction `y+ = J(t, y-, z)` maps that to `Dy+ = J_y Dy_e + J_t Dt_e + J_z`,
 //! and the next arc starts from the fixed-time sensitivity

@@ -2,7 +2,7 @@
 
 use super::record::{Adapter, ArcObserver};
 use super::{propagate, Arc, ArcRun, Boundary, End, Junction, ShootingError, Trajectory};
-use crate::integrate::{Dop853, Options};
+use crate::integrate::Options;
 
 /// The initial state as a function of the unknowns: writes `y0(z)` and, when
 /// asked, `dy0/dz` (`dim x k`, row-major, pre-zeroed).
@@ -67,7 +67,6 @@ impl<'a> Problem<'a> {
         (self.initial)(z, &mut y, sensitivities.then_some(&mut dy_total[..]));
         let mut t = self.t0;
         let mut dt = vec![0.0; k];
-        let mut integrator = Dop853::new(self.options.clone());
         let mut runs = Vec::with_capacity(self.arcs.len());
 
         for (i, arc) in self.arcs.iter().enumerate() {
@@ -79,16 +78,16 @@ impl<'a> Problem<'a> {
                     y.len()
                 )));
             }
-            let mut p = arc.params.clone();
+            let mut p = propagate::params_at(arc, z);
             let mut f_start = vec![0.0; n];
             propagate::rhs_at(arc, t, &y, &mut p, &mut f_start);
             check_finite(&f_start, i, "right-hand side at the arc start")?;
             // Fixed-time sensitivity at the start: S+ = Dy+ - F+ dt.
-            let mut w = vec![0.0; n + n * k];
-            w[..n].copy_from_slice(&y);
+            let mut y_run = y.clone();
+            let mut s_run = vec![0.0; n * k];
             for r in 0..n {
                 for c in 0..k {
-                    w[n + r * k + c] = dy_total[r * k + c] - f_start[r] * dt[c];
+                    s_run[r * k + c] = dy_total[r * k + c] - f_start[r] * dt[c];
                 }
             }
             let start = Boundary {
@@ -115,24 +114,22 @@ impl<'a> Problem<'a> {
                     t_end: t1,
                 });
             }
-            integrator.options.controlled = if self.control_sensitivities {
-                None
-            } else {
-                Some(n)
-            };
             let mut adapter = Adapter {
                 arc: i,
                 n,
                 inner: &mut *observer,
             };
             let out = propagate::propagate(
-                &mut integrator,
                 arc,
                 i,
+                &p,
+                &self.options,
+                self.control_sensitivities,
                 t,
                 t1,
                 event,
-                &mut w,
+                &mut y_run,
+                &mut s_run,
                 k,
                 &mut adapter,
             )?;
@@ -140,8 +137,9 @@ impl<'a> Problem<'a> {
                 return Err(ShootingError::EventNotReached { arc: i, t_max: t1 });
             }
             let t_end = out.t;
-            let y_end = w[..n].to_vec();
-            check_finite(&w, i, "state or sensitivity")?;
+            let y_end = y_run;
+            check_finite(&y_end, i, "state")?;
+            check_finite(&s_run, i, "sensitivity")?;
             let mut f_end = vec![0.0; n];
             propagate::rhs_at(arc, t_end, &y_end, &mut p, &mut f_end);
             check_finite(&f_end, i, "right-hand side at the arc end")?;
@@ -149,7 +147,7 @@ impl<'a> Problem<'a> {
             // dt/dz of the end, then Dy = S + F- dt.
             let mut dt_end = vec![0.0; k];
             if k > 0 {
-                let s = &w[n..];
+                let s = &s_run;
                 match arc.end {
                     End::At(_) => {}
                     End::Unknown(j) => dt_end[j] = 1.0,
@@ -174,13 +172,24 @@ impl<'a> Problem<'a> {
                             let dg: f64 = (0..n).map(|r| grad[r] * s[r * k + c]).sum();
                             *d = -dg / g_dot;
                         }
+                        // An unknown parameter moves the surface itself. Model
+                        // functions have no parameter gradient, so difference it.
+                        for &(slot, j) in &arc.param_unknowns {
+                            let h = 1e-6 * p[slot].abs().max(1.0);
+                            let mut q = p.clone();
+                            q[slot] = p[slot] + h;
+                            let gp = surface.value(arc.model, t_end, &y_end, &q);
+                            q[slot] = p[slot] - h;
+                            let gm = surface.value(arc.model, t_end, &y_end, &q);
+                            dt_end[j] -= (gp - gm) / (2.0 * h) / g_dot;
+                        }
                     }
                 }
             }
             let mut dy_end = vec![0.0; n * k];
             for r in 0..n {
                 for c in 0..k {
-                    dy_end[r * k + c] = w[n + r * k + c] + f_end[r] * dt_end[c];
+                    dy_end[r * k + c] = s_run[r * k + c] + f_end[r] * dt_end[c];
                 }
             }
             runs.push(ArcRun {
@@ -265,6 +274,15 @@ impl<'a> Problem<'a> {
                     arc.model.name(),
                     arc.model.n_params(),
                     arc.params.len()
+                ));
+            }
+            if let Some(&(slot, j)) = arc
+                .param_unknowns
+                .iter()
+                .find(|&&(slot, j)| slot >= arc.params.len() || j >= self.n_unknowns)
+            {
+                return setup(format!(
+                    "arc {i}: parameter unknown (slot {slot}, unknown {j}) out of range"
                 ));
             }
             if let End::Unknown(j) = arc.end {
