@@ -267,3 +267,37 @@ fn event_exactly_at_the_end_point_stops_there() {
     let ex = exact(2.5);
     assert!((y[0] - ex[0]).abs() < 1e-10);
 }
+
+#[test]
+fn step_bound_and_backward_sampling() {
+    struct Widths(f64);
+    impl Observer for Widths {
+        fn on_step(&mut self, step: &StepView<'_>) -> Flow {
+            self.0 = self.0.max((step.t - step.t_old).abs());
+            Flow::Continue
+        }
+    }
+    let mut y = exact(6.0);
+    let mut integ = Dop853::new(Options::new(1e-9, 1e-9).with_h_max(0.05));
+    let mut widths = Widths(0.0);
+    integ
+        .integrate(&mut oscillator, 6.0, 0.0, &mut y, &mut [], &mut widths)
+        .unwrap();
+    assert!(widths.0 <= 0.05 + 1e-15, "widest step {}", widths.0);
+
+    // Sampling backwards: times in decreasing order.
+    let times = [5.9, 4.0, 2.5, 0.3, 0.0];
+    let mut values = [0.0; 10];
+    let mut y = exact(6.0);
+    let mut integ = Dop853::new(Options::new(1e-12, 1e-12));
+    let mut sampler = Sampler::new(&times, &mut values);
+    integ
+        .integrate(&mut oscillator, 6.0, 0.0, &mut y, &mut [], &mut sampler)
+        .unwrap();
+    assert_eq!(sampler.filled(), times.len());
+    for (i, &t) in times.iter().enumerate() {
+        let ex = exact(t);
+        assert!((values[2 * i] - ex[0]).abs() < 1e-10, "sample at {t}");
+        assert!((values[2 * i + 1] - ex[1]).abs() < 1e-10, "sample at {t}");
+    }
+}

@@ -4,10 +4,12 @@
 
 mod common;
 
-use common::checks::{jacobian_vs_differences, significant_digits, symplectic_defect};
+use common::checks::{
+    jacobian_vs_differences, relative_max_diff, significant_digits, symplectic_defect,
+};
 use common::polar::{initial_state, Polar, PARAMS_BRYSON_HO};
 use costate_runtime::integrate::{Flow, Observer, Options, StepView};
-use costate_runtime::variational::{Differences, Propagator};
+use costate_runtime::variational::{Differences, Propagator, SensitivityControl};
 use costate_runtime::Model;
 
 const TF: f64 = 3.32;
@@ -134,4 +136,38 @@ fn hamiltonian_is_constant_along_the_arc() {
     prop.propagate(0.0, TF, &mut y, &mut [], &mut obs).unwrap();
     println!("H0 = {h0}, max |H - H0| = {:.2e}", obs.worst);
     assert!(obs.worst < 1e-11, "{:e}", obs.worst);
+}
+
+#[test]
+fn sensitivity_error_control_improves_a_loose_stm() {
+    // At rtol 1e-7 the steps chosen for y alone leave the STM less accurate
+    // than when its entries are error-controlled as well.
+    let reference = {
+        let mut prop =
+            Propagator::new(&Polar, &PARAMS_BRYSON_HO, Options::new(1e-14, 1e-14)).unwrap();
+        let mut y = initial_state(LAM);
+        let mut phi = vec![0.0; 100];
+        prop.propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+            .unwrap();
+        phi
+    };
+    let run = |control: SensitivityControl| {
+        let mut prop = Propagator::new(&Polar, &PARAMS_BRYSON_HO, Options::new(1e-7, 1e-7))
+            .unwrap()
+            .with_sensitivity_control(control);
+        let mut y = initial_state(LAM);
+        let mut phi = vec![0.0; 100];
+        let out = prop
+            .propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+            .unwrap();
+        (relative_max_diff(&phi, &reference), out.stats.accepted)
+    };
+    let (err_state, n_state) = run(SensitivityControl::StateOnly);
+    let (err_all, n_all) = run(SensitivityControl::Include {
+        rtol: 1e-7,
+        atol: 1e-7,
+    });
+    println!("rtol 1e-7: STM error {err_state:.1e} in {n_state} steps (state only), {err_all:.1e} in {n_all} steps (with sensitivities)");
+    assert!(n_all > n_state);
+    assert!(err_all < err_state, "{err_all:e} vs {err_state:e}");
 }
