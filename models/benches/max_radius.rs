@@ -1,0 +1,222 @@
+//! Benchmarks of the max-radius transfer: propagation cost, Newton Jacobian by
+//! integrated partials vs central differences, and the whole solve. Each line
+//! prints its ratio against a baseline measured in the same process.
+//!
+//! `cargo bench -p costate-models --bench max_radius`
+
+#[path = "../../runtime/tests/common/polar_mass_hand.rs"]
+mod polar_mass_hand;
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use costate_models::missions::max_radius::MaxRadius;
+use costate_runtime::integrate::Options;
+use costate_runtime::newton::System;
+use costate_runtime::shooting::PartialsMode;
+use costate_runtime::variational::Propagator;
+use costate_runtime::Model;
+
+static HAND: polar_mass_hand::PolarMassHand = polar_mass_hand::PolarMassHand;
+
+/// Best (smallest) per-call wall time of `f` over batches of repeated calls,
+/// each batch about 20 ms, for about `budget` overall. The minimum rather than
+/// the median: the machine is shared, and interference only ever adds time.
+fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> Duration {
+    let start = Instant::now();
+    black_box(f());
+    let once = start.elapsed().max(Duration::from_nanos(50));
+    let reps = (Duration::from_millis(20).as_nanos() / once.as_nanos()).max(1) as u32;
+    let mut samples = Vec::new();
+    let begin = Instant::now();
+    while samples.len() < 5 || (begin.elapsed() < budget && samples.len() < 200) {
+        let t = Instant::now();
+        for _ in 0..reps {
+            black_box(f());
+        }
+        samples.push(t.elapsed() / reps);
+    }
+    samples.sort();
+    samples[0]
+}
+
+fn us(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e6
+}
+
+fn main() {
+    let (model, which): (&'static dyn Model, &str) =
+        match costate_models::registry::find("polar_mass") {
+            Some(m) => (m, "generated polar_mass"),
+            None => (
+                &HAND,
+                "hand-written polar_mass (no generated model registered)",
+            ),
+        };
+    let budget = Duration::from_millis(600);
+    println!("max-radius benchmarks, model: {which}\n");
+
+    let mission = MaxRadius::new(model);
+    let (outcome, _, z) = mission.run().expect("mission set-up");
+    assert!(outcome.converged, "{}", outcome.report);
+    let mut y0 = vec![0.0; 10];
+    let slots: Vec<usize> = [
+        "r",
+        "theta",
+        "u",
+        "v",
+        "m",
+        "lam_r",
+        "lam_theta",
+        "lam_u",
+        "lam_v",
+        "lam_m",
+    ]
+    .iter()
+    .map(|n| model.slot(n).unwrap())
+    .collect();
+    let init = [1.0, 0.0, 0.0, 1.0, 1.0, z[0], 0.0, z[1], z[2], z[3]];
+    for (s, v) in slots.iter().zip(init) {
+        y0[*s] = v;
+    }
+    let mut p = vec![0.0; model.n_params()];
+    for (n, v) in [("gm", 1.0), ("thrust", 0.1405), ("mdot", 0.0749)] {
+        p[model.param_slot(n).unwrap()] = v;
+    }
+
+    println!("one propagation 0 -> 3.32 of state + costate (10 variables), converged costates");
+    println!(
+        "{:<8} {:>28} {:>7} {:>12} {:>10}",
+        "rtol", "what", "steps", "time (us)", "ratio"
+    );
+    for rtol in [1e-12, 1e-8] {
+        let mut prop = Propagator::new(model, &p, Options::new(rtol, rtol)).unwrap();
+        let mut y = y0.clone();
+        let plain = prop.propagate(0.0, 3.32, &mut y, &mut [], &mut ()).unwrap();
+        let t_plain = time(budget, || {
+            let mut y = y0.clone();
+            prop.propagate(0.0, 3.32, &mut y, &mut [], &mut ()).unwrap()
+        });
+        let mut phi = vec![0.0; 100];
+        let mut y = y0.clone();
+        let stm = prop
+            .propagate_stm(0.0, 3.32, &mut y, &mut phi, &mut [])
+            .unwrap();
+        let t_stm = time(budget, || {
+            let mut y = y0.clone();
+            prop.propagate_stm(0.0, 3.32, &mut y, &mut phi, &mut [])
+                .unwrap()
+        });
+        let mut s = vec![0.0; 40];
+        let mut y = y0.clone();
+        let sens = prop
+            .propagate_sensitivities(0.0, 3.32, &mut y, &mut s, &[], &mut [], &mut ())
+            .unwrap();
+        let t_sens = time(budget, || {
+            let mut y = y0.clone();
+            s.fill(0.0);
+            for (c, slot) in [5, 7, 8, 9].into_iter().enumerate() {
+                s[c * 10 + slots[slot]] = 1.0;
+            }
+            prop.propagate_sensitivities(0.0, 3.32, &mut y, &mut s, &[], &mut [], &mut ())
+                .unwrap()
+        });
+        println!(
+            "{:<8.0e} {:>28} {:>7} {:>12.2} {:>10.2}",
+            rtol,
+            "state + costate",
+            plain.stats.accepted,
+            us(t_plain),
+            1.0
+        );
+        println!(
+            "{:<8.0e} {:>28} {:>7} {:>12.2} {:>10.2}",
+            rtol,
+            "with full STM (10 x 10)",
+            stm.stats.accepted,
+            us(t_stm),
+            t_stm.as_secs_f64() / t_plain.as_secs_f64()
+        );
+        println!(
+            "{:<8.0e} {:>28} {:>7} {:>12.2} {:>10.2}",
+            rtol,
+            "with Newton columns (10 x 4)",
+            sens.stats.accepted,
+            us(t_sens),
+            t_sens.as_secs_f64() / t_plain.as_secs_f64()
+        );
+    }
+
+    println!(
+        "\nNewton Jacobian (4 x 4), integrated partials vs central differences (h = 1e-6 relative)"
+    );
+    println!(
+        "{:<10} {:>16} {:>16} {:>8} {:>18}",
+        "at", "integrated (us)", "differences (us)", "ratio", "max rel. diff."
+    );
+    for (label, point) in [
+        ("guess", mission.settings.guess.to_vec()),
+        ("solution", z.clone()),
+    ] {
+        let mut sys = mission.system().unwrap();
+        let mut r = [0.0; 4];
+        let mut ji = [0.0; 16];
+        let t_int = time(budget, || {
+            sys.evaluate(&point, &mut r, Some(&mut ji)).unwrap()
+        });
+        let mut jd = [0.0; 16];
+        let t_fd = time(budget, || {
+            sys.evaluate(&point, &mut r, None).unwrap();
+            sys.jacobian_by_differences(&point, 1e-6, &mut jd).unwrap()
+        });
+        let size = ji.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let diff = ji
+            .iter()
+            .zip(&jd)
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+            / size;
+        println!(
+            "{:<10} {:>16.1} {:>16.1} {:>8.2} {:>18.2e}",
+            label,
+            us(t_int),
+            us(t_fd),
+            t_fd.as_secs_f64() / t_int.as_secs_f64(),
+            diff
+        );
+    }
+
+    println!("\nwhole solve from the generic guess (all unknown costates = 1)");
+    println!(
+        "{:<26} {:>6} {:>7} {:>12} {:>10} {:>14}",
+        "partials", "steps", "shots", "time (ms)", "ratio", "r(tf)"
+    );
+    let mut base = None;
+    for (label, mode) in [
+        ("integrated", PartialsMode::Integrated),
+        (
+            "central differences 1e-6",
+            PartialsMode::CentralDifference {
+                relative_step: 1e-6,
+            },
+        ),
+    ] {
+        let mut m = MaxRadius::new(model);
+        m.partials = mode;
+        let (o, sys, _) = m.run().unwrap();
+        let t = time(budget, || m.run().unwrap());
+        let b = *base.get_or_insert(t);
+        println!(
+            "{:<26} {:>6} {:>7} {:>12.3} {:>10.2} {:>14}",
+            label,
+            o.iterations,
+            sys.shots,
+            t.as_secs_f64() * 1e3,
+            t.as_secs_f64() / b.as_secs_f64(),
+            if o.converged {
+                format!("{:.10}", o.figure("r_tf").unwrap())
+            } else {
+                "not converged".into()
+            }
+        );
+    }
+}
