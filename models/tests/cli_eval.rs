@@ -247,6 +247,13 @@ fn eval_rejects_malformed_json_and_unreadable_files() {
         None,
     );
     assert_fails(&out, "cannot read '/nonexistent/point.json'");
+    let twice = launch_point()
+        .to_string()
+        .replacen("\"gm\":", "\"gm\":1.0,\"gm\":", 1);
+    assert_fails(
+        &eval_stdin("launch_regular_free", &twice),
+        "key 'gm' appears twice",
+    );
     let out = costate(&["eval", "launch_regular_free"], None);
     assert!(!out.status.success());
     assert!(text(&out.stderr).contains("--point"));

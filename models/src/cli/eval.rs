@@ -65,7 +65,7 @@ impl Evaluation {
 pub fn run(args: Args) -> Result<(), CliError> {
     let model = super::list::find(&args.model)?;
     let text = read_point(&args.point)?;
-    let point: Value = serde_json::from_str(&text).map_err(|e| {
+    let point = parse_point(&text).map_err(|e| {
         CliError::new(format!(
             "malformed JSON in {}: {e}",
             source_name(&args.point)
@@ -95,6 +95,72 @@ fn read_point(path: &str) -> Result<String, CliError> {
     };
     result.map_err(|e| CliError::new(format!("cannot read {}: {e}", source_name(path))))?;
     Ok(text)
+}
+
+/// Parse the text of a point. Unlike `serde_json::from_str::<Value>`, a key
+/// given twice in one object is an error: keeping the last silently would
+/// evaluate a point the user did not write.
+pub fn parse_point(text: &str) -> Result<Value, serde_json::Error> {
+    serde_json::from_str::<strict::Strict>(text).map(|s| s.0)
+}
+
+mod strict {
+    //! A JSON value deserializer that rejects duplicate object keys.
+    use serde::de::{Deserialize, Deserializer, Error, MapAccess, SeqAccess, Visitor};
+    use serde_json::{Map, Number, Value};
+
+    pub struct Strict(pub Value);
+
+    impl<'de> Deserialize<'de> for Strict {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_any(StrictVisitor).map(Strict)
+        }
+    }
+
+    struct StrictVisitor;
+
+    impl<'de> Visitor<'de> for StrictVisitor {
+        type Value = Value;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a JSON value")
+        }
+        fn visit_bool<E: Error>(self, b: bool) -> Result<Value, E> {
+            Ok(Value::Bool(b))
+        }
+        fn visit_i64<E: Error>(self, x: i64) -> Result<Value, E> {
+            Ok(Value::from(x))
+        }
+        fn visit_u64<E: Error>(self, x: u64) -> Result<Value, E> {
+            Ok(Value::from(x))
+        }
+        fn visit_f64<E: Error>(self, x: f64) -> Result<Value, E> {
+            Ok(Number::from_f64(x).map_or(Value::Null, Value::Number))
+        }
+        fn visit_str<E: Error>(self, s: &str) -> Result<Value, E> {
+            Ok(Value::String(s.to_string()))
+        }
+        fn visit_unit<E: Error>(self) -> Result<Value, E> {
+            Ok(Value::Null)
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+            let mut items = Vec::new();
+            while let Some(Strict(v)) = seq.next_element()? {
+                items.push(v);
+            }
+            Ok(Value::Array(items))
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+            let mut out = Map::new();
+            while let Some(key) = map.next_key::<String>()? {
+                let Strict(value) = map.next_value()?;
+                if out.insert(key.clone(), value).is_some() {
+                    return Err(A::Error::custom(format!("key '{key}' appears twice")));
+                }
+            }
+            Ok(Value::Object(out))
+        }
+    }
 }
 
 /// Evaluate `model` at the point described by `point` (the parsed input JSON).
@@ -547,6 +613,16 @@ mod tests {
         let mut p = good();
         p["state"] = json!([1, 2]);
         assert!(error(p).contains("'state' must be an object"));
+    }
+
+    #[test]
+    fn a_key_given_twice_is_a_parse_error() {
+        let e = parse_point(r#"{"t": 0, "state": {"m": 1, "m": 2}}"#).unwrap_err();
+        assert!(e.to_string().contains("key 'm' appears twice"), "{e}");
+        let v = parse_point(r#"{"t": 0.5, "state": {"x": [1, 2.5, -3e2]}, "n": null}"#).unwrap();
+        assert_eq!(v["state"]["x"][2], -300.0);
+        assert_eq!(v["t"], 0.5);
+        assert!(v["n"].is_null());
     }
 
     #[test]
