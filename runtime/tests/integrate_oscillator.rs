@@ -301,3 +301,27 @@ fn step_bound_and_backward_sampling() {
         assert!((values[2 * i + 1] - ex[1]).abs() < 1e-10, "sample at {t}");
     }
 }
+
+#[test]
+fn event_on_an_exact_interpolant_is_located_to_rounding() {
+    // y = (t, t^2) is reproduced exactly by the integrator and its
+    // interpolant, so the located times are limited only by rounding.
+    let mut sys = |t: f64, _y: &[f64], dy: &mut [f64]| {
+        dy[0] = 1.0;
+        dy[1] = 2.0 * t;
+    };
+    let mut y = [0.0, 0.0];
+    let mut integ = Dop853::new(Options::new(1e-10, 1e-10).with_h_init(0.9));
+    let target = 0.7_f64;
+    let mut events = [Event::new(move |_t, y: &[f64]| y[1] - target * target)];
+    let out = integ
+        .integrate(&mut sys, 0.0, 3.0, &mut y, &mut events, &mut ())
+        .unwrap();
+    assert_eq!(out.stop, Stop::Event { index: 0 });
+    assert!(
+        (out.t - target).abs() < 4.0 * f64::EPSILON,
+        "{} vs {target}",
+        out.t
+    );
+    assert!((y[0] - target).abs() < 4.0 * f64::EPSILON);
+}

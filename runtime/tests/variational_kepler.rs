@@ -98,7 +98,8 @@ fn stm_is_symplectic() {
 #[test]
 fn parameter_and_direction_sensitivities_match_differences() {
     // Two seeded directions (a position and a costate direction) and the
-    // parameter gm.
+    // parameters gm and a[1] (an input slot, held constant here since the
+    // propagator has no input hook).
     let t1 = 4.0;
     let mut dirs = vec![0.0; 24];
     dirs[0] = 1.0; // r[0]
@@ -106,28 +107,28 @@ fn parameter_and_direction_sensitivities_match_differences() {
     dirs[12 + 10] = -0.8; // lam_v[1]
     let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13)).unwrap();
     let mut y = y0();
-    let mut s = vec![0.0; 36];
+    let mut s = vec![0.0; 48];
     s[..24].copy_from_slice(&dirs);
-    prop.propagate_sensitivities(0.0, t1, &mut y, &mut s, &[0], &mut [], &mut ())
+    prop.propagate_sensitivities(0.0, t1, &mut y, &mut s, &[0, 2], &mut [], &mut ())
         .unwrap();
     let mut y_fd = [0.0; 12];
-    let mut s_fd = vec![0.0; 36];
+    let mut s_fd = vec![0.0; 48];
     prop.finite_differences(
         0.0,
         t1,
         &y0(),
         Some(&dirs),
-        &[0],
-        Differences::central(1e-5),
+        &[0, 2],
+        Differences::central4(2e-4),
         &mut [],
         &mut y_fd,
         &mut s_fd,
     )
     .unwrap();
-    for c in 0..3 {
+    for c in 0..4 {
         let d = significant_digits(&s[c * 12..(c + 1) * 12], &s_fd[c * 12..(c + 1) * 12], 1e-3);
         println!("column {c}: {d:.1} digits");
-        assert!(d > 7.0, "column {c}: {d} digits");
+        assert!(d > 8.0, "column {c}: {d} digits");
     }
 }
 

@@ -9,8 +9,8 @@ use crate::Model;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SensitivityControl {
     /// Only `y` is error-controlled; the sensitivities ride on the steps `y`
-    /// chooses. They are then the exact derivatives of the discrete
-    /// Runge-Kutta map, which is what Newton's method needs.
+    /// chooses. They are then the exact derivatives of the Runge-Kutta map
+    /// with that step sequence held fixed, accurate to about the tolerance.
     StateOnly,
     /// The sensitivity entries are error-controlled too, with these scalar
     /// tolerances (`rtol`, `atol`).
