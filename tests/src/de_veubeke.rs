@@ -129,3 +129,27 @@ pub fn orbital_rhs_open_time(phi: f64, y: &[f64], a: f64, c: f64) -> Vec<f64> {
 fn take10(y: &[f64]) -> [f64; 10] {
     y.try_into().expect("the de Veubeke models have 10 scalars")
 }
+
+/// The canonical transformation of section 1 and 4 from a polar point (time `t`,
+/// polar layout) to the orbital one: `(Phi, [t, theta, z, A, B, lam_t,
+/// Lambda_theta, lam_z, lam_A, lam_B])`.
+///
+/// States: (1.1), (1.3), (4.1). Costates: (1.4), (1.6), (1.7) solved for
+/// `lam_z, lam_A, lam_B`; `lam_t = -H` (1.8); `Lambda_theta = -L` (4.2) with L
+/// from (1.5). `lam_mu` has no image: it is eliminated by (4.3), `M = -mu lam_mu / c`.
+pub fn polar_to_orbital(t: f64, y: &[f64], a: f64, c: f64, xi: f64) -> (f64, Vec<f64>) {
+    let [r, th, ur, ut, mu, lr, lth, lur, lut, _lmu] = take10(y);
+    let z = 1.0 / (r * ut); // (1.1)
+    let ca = ur * th.sin() + (ut - z) * th.cos(); // (1.3)
+    let cb = -ur * th.cos() + (ut - z) * th.sin();
+    // (1.4) and (1.7) give P = lam_A cos + lam_B sin = lam_utheta - z r^2 lam_r,
+    // then lam_z from (1.4) and lam_A, lam_B from P and (1.6).
+    let p = lut - z * r * r * lr;
+    let lz = p - lr * r * r * ut;
+    let la = p * th.cos() + lur * th.sin();
+    let lb = p * th.sin() - lur * th.cos();
+    let l = ca * lb - cb * la - lth; // (1.5)
+    let lt = -polar_hamiltonian(y, a, c, xi); // (1.8)
+    let phi = c * mu.ln(); // (4.1)
+    (phi, vec![t, th, z, ca, cb, lt, -l, lz, la, lb])
+}

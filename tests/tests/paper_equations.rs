@@ -365,3 +365,66 @@ fn space_tug_matches_b1_to_b4() {
         }
     }
 }
+
+#[test]
+fn polar_and_orbital_veubeke_agree_through_the_canonical_transformation() {
+    // A polar point mapped by (1.1), (1.3)-(1.8), (4.1), (4.2): the orbital
+    // model's M must be -mu lam_mu / c, (4.3) as derived (the printed 1/a would
+    // fail whenever a != c), and the orbital rates d/dPhi must be the polar
+    // rates d/dt of the mapped variables divided by dPhi/dt = c mu'/mu.
+    let mut rng = StdRng::seed_from_u64(14);
+    for k in 0..POINTS {
+        let (point, [a, c]) = polar_point(&mut rng, 1.0);
+        assert!((a - c).abs() > 0.1);
+        let y = point.y();
+        let polar = eval("polar_veubeke", &point);
+        let (phi, orbital_y) = dv::polar_to_orbital(point.t, &y, a, c, 1.0);
+        let states = ["t", "theta", "z", "a_orb", "b_orb"];
+        let costates = ["lam_t", "cap_lam_theta", "lam_z", "lam_a", "lam_b"];
+        let orbital_point = Point {
+            t: phi,
+            states: states
+                .iter()
+                .zip(&orbital_y[..5])
+                .map(|(n, v)| (*n, vec![*v]))
+                .collect(),
+            costates: costates
+                .iter()
+                .zip(&orbital_y[5..])
+                .map(|(n, v)| (*n, vec![*v]))
+                .collect(),
+            params: vec![("a", vec![a]), ("c", vec![c])],
+        };
+        let orbital = eval("orbital_veubeke", &orbital_point);
+        let (mu, lam_mu) = (y[4], y[9]);
+        assert_close(
+            &format!("point {k}: M vs (4.3)"),
+            &[orbital.hamiltonian],
+            &[-mu * lam_mu / c],
+            REL,
+        );
+
+        let dphi_dt = c * polar.rhs[4] / mu;
+        let h = 1e-5;
+        let along = |s: f64| {
+            let ys: Vec<f64> = y
+                .iter()
+                .zip(&polar.rhs)
+                .map(|(x, d)| x + s * h * d)
+                .collect();
+            dv::polar_to_orbital(point.t + s * h, &ys, a, c, 1.0).1
+        };
+        let (fwd, back) = (along(1.0), along(-1.0));
+        let mapped: Vec<f64> = fwd
+            .iter()
+            .zip(&back)
+            .map(|(p, m)| (p - m) / (2.0 * h) / dphi_dt)
+            .collect();
+        assert_close_to_scale(
+            &format!("point {k}: mapped rates"),
+            &orbital.rhs,
+            &mapped,
+            1e-7,
+        );
+    }
+}
