@@ -1,1 +1,197 @@
 //! `costate-macros`: the `hamiltonian!` proc-macro.
+//!
+//! The macro parses the model DSL into a `costate_codegen::model::spec::ModelSpec`
+//! (this crate does syntax only) and hands it to `costate_codegen::model`, which
+//! checks names and shapes, derives the canonical equations and emits the code.
+//! Every mistake in the model text is a compile error at the offending token.
+//! See [`hamiltonian!`] for the language and `docs/tutorial.md` for a walk-through.
+
+mod parse;
+
+use proc_macro::TokenStream;
+use proc_macro2::TokenTree;
+
+/// Declare a model by its Hamiltonian; derive and emit everything else.
+///
+/// # Example
+///
+/// ```ignore
+/// use costate_macros::hamiltonian;
+///
+/// hamiltonian! {
+///     /// Bryson-Ho maximum-radius transfer (Bryson & Ho, Applied Optimal Control, 2.5).
+///     model PolarMass = "polar_mass";
+///     independent t;
+///     param gm, thrust, mdot;
+///     state r -> lam_r, theta -> lam_theta, u -> lam_u, v -> lam_v, m -> lam_m;
+///     let p = sqrt(lam_u^2 + lam_v^2);
+///     control sin_phi = lam_u / p;
+///     control cos_phi = lam_v / p;
+///     hamiltonian = lam_r*u + lam_theta*v/r
+///         + lam_u*(v^2/r - gm/r^2 + thrust/m*sin_phi)
+///         + lam_v*(-u*v/r + thrust/m*cos_phi)
+///         - lam_m*mdot;
+///     boundary circular = v - sqrt(gm/r);
+///     switching throttle = p/m - lam_m;
+///     sample r in 0.8..1.6, m in 0.5..1.0;
+/// }
+/// ```
+///
+/// This defines `pub struct PolarMass;` implementing `costate_runtime::Model`
+/// and `costate_runtime::DualModel`, plus generated checks under `#[cfg(test)]`.
+/// The crate using the macro must depend on `costate-runtime` (generated code
+/// refers to `::costate_runtime::...` by path).
+///
+/// # Grammar
+///
+/// ```text
+/// model       := doc* "model" TypeName "=" "registered_name" ";" decl*
+/// decl        := "independent" name ";"
+///              | "param" item ("," item)* ";"          constants along an arc
+///              | "input" item ("," item)* ";"          time-dependent inputs a(t), written by the runtime
+///              | "state" state ("," state)* ";"
+///              | "let" name "=" expr ";"               local definition, inlined
+///              | "control" name (":" shape)? "=" expr ";"   control law
+///              | "hamiltonian" "=" expr ";"
+///              | "boundary" name "=" expr ";"          boundary function (value + gradient generated)
+///              | "switching" name "=" expr ";"         switching function (value + gradient generated)
+///              | "sample" name "in" const ".." const ("," ...)* ";"   ranges for the generated checks
+/// item        := name (":" shape)?
+/// state       := name (":" shape)? "->" costate_name
+/// shape       := "vec3" | "scalar"                     (scalar when omitted)
+/// expr        := term (("+" | "-") term)*
+/// term        := unary (("*" | "/") unary)*
+/// unary       := "-" unary | power
+/// power       := postfix ("^" unary)?                  right-associative; -x^2 = -(x^2)
+/// postfix     := primary ("[" 0|1|2 "]")*              component of a 3-vector
+/// primary     := number | name | name "(" args ")" | "(" expr ")" | "[" expr "," expr "," expr "]"
+/// ```
+///
+/// Declarations may come in any order after the `model` line, and `let`s and
+/// controls may refer to ones declared later; only cycles are errors. Every name
+/// (independent, parameters, inputs, states, costates, lets, controls, functions)
+/// must be unique.
+///
+/// # Expressions
+///
+/// Numbers are `f64` (`2`, `0.5`, `1e-3`). Operators: `+ - * /`, unary `-`, and
+/// `^` for powers (an integer literal exponent such as `r^2` or `r^-3` becomes
+/// `powi`; any other exponent `powf`). Shapes are checked: `+`/`-` need equal
+/// shapes; `*` takes scalar*scalar, scalar*vector or vector*scalar; `/` divides by
+/// a scalar; `^` takes scalars. Functions:
+///
+/// | function | arguments | result |
+/// |---|---|---|
+/// | `sqrt exp ln sin cos tan asin acos atan sinh cosh tanh abs sign` | scalar | scalar |
+/// | `atan2(y, x)`, `min(a, b)`, `max(a, b)` | scalars | scalar |
+/// | `dot(u, v)` | 3-vectors | scalar |
+/// | `cross(u, v)` | 3-vectors | 3-vector |
+/// | `norm(v)` | 3-vector | scalar |
+/// | `unit(v)` (= `v / norm(v)`) | 3-vector | 3-vector |
+///
+/// `v[0]` is a component; `[a, b, c]` builds a vector from scalars.
+/// `sign`, `abs`, `min` and `max` have derivative zero (or the one-sided value)
+/// away from their kinks; the runtime puts events at the kinks.
+///
+/// # Semantics
+///
+/// - **Canonical equations with controls held fixed.** The macro forms
+///   `x' = dH/dlambda` and `lambda' = -dH/dx` treating every control as an
+///   independent symbol, then substitutes the control laws (and inlines the
+///   lets), then differentiates the closed-loop right-hand side with respect to
+///   `y = (states, costates)` for the Jacobian. This is right whether or not the
+///   declared law maximizes H (TN D-5117 (2)-(3) with omega from (8)/(9)).
+///   A control law may use other controls (not cyclically) and lets; a let may use
+///   controls (it is then part of H's dependence on them).
+/// - **Layout.** `y` is every state scalar in declaration order, then every
+///   costate scalar in the same order (`r[0], r[1], r[2], v[0], ..., mu[0], ...`).
+///   `p` is every `param` scalar in declaration order, then every `input` scalar.
+/// - **Inputs** are read from `p` like parameters: the runtime writes `a(t)` into
+///   its slot before each evaluation, so `function_gradient`'s partial derivative
+///   with respect to the independent variable does not include `da/dt`.
+/// - **Functions.** `boundary` and `switching` functions are scalar functions of
+///   (independent, y, p); their gradient with respect to `y` and their partial
+///   derivative with respect to the independent variable are generated. They may
+///   use controls and lets (substituted).
+/// - **Sample ranges** (`sample r in 0.8..1.6`) set where the generated checks
+///   evaluate the model; a vector's range applies to each component. The defaults
+///   are `0.5..1.5` for every scalar and `0..1` for the independent variable. The
+///   ends must be constant numbers.
+///
+/// # What is generated
+///
+/// - `pub struct TypeName;` (unit struct, `Debug, Clone, Copy, Default`), with the
+///   doc comment; the first paragraph is also `Model::description`.
+/// - `impl costate_runtime::Model`: names and order, `rhs` (f64, straight-line
+///   code, no allocation), `jacobian`, `rhs_and_jacobian` (shared temporaries),
+///   `param_jacobian`, `hamiltonian` (law substituted), `control_values`,
+///   `function`, `function_gradient`, `audit_text`, `audit_latex`.
+/// - `impl costate_runtime::DualModel`: `rhs_dual`, `hamiltonian_open_loop_dual`
+///   (controls given), `hamiltonian_dual`, `function_dual`.
+/// - Inherent constants `TypeName::AUDIT` (the audit text), `RHS_OPS` and
+///   `JACOBIAN_OPS` (operation counts as text) and `EXPANSION_MICROS` (how long
+///   this macro invocation took, measured by the macro itself).
+/// - `#[cfg(test)] mod <registered_name>_checks` with the tests `jacobian`,
+///   `param_jacobian`, `rhs_is_symplectic_gradient`, `hamiltonian` and
+///   `function_gradients`, each calling `costate_runtime::check` at sample points.
+///
+/// # Errors
+///
+/// Undeclared names (with "did you mean"), a state without a costate, duplicate
+/// names, a name both state and costate, shape mismatches (`cross` of scalars,
+/// vector used where a scalar is needed and the reverse), unknown functions,
+/// wrong argument counts, a missing or repeated Hamiltonian or independent
+/// variable, control laws or lets that depend on themselves, non-constant sample
+/// ranges: each is a compile error at the offending token saying how to fix it.
+#[proc_macro]
+pub fn hamiltonian(input: TokenStream) -> TokenStream {
+    let started = std::time::Instant::now();
+    let parsed = match syn::parse::<parse::Parsed>(input) {
+        Ok(p) => p.0,
+        Err(e) => return e.to_compile_error().into(),
+    };
+    match costate_codegen::model::expand(&parsed) {
+        Ok(mut tokens) => {
+            let micros = u64::try_from(started.elapsed().as_micros()).unwrap_or(u64::MAX);
+            let ty = &parsed.type_name;
+            tokens.extend(quote::quote! {
+                impl #ty {
+                    /// Wall-clock time this model's `hamiltonian!` expansion took
+                    /// (parse, check, derive, emit), in microseconds, measured by the macro.
+                    pub const EXPANSION_MICROS: u64 = #micros;
+                }
+            });
+            tokens.into()
+        }
+        Err(errors) => {
+            let mut all: Option<syn::Error> = None;
+            for e in errors {
+                let mut err = spanned(e.loc, &e.message);
+                for (loc, note) in &e.notes {
+                    err.combine(spanned(*loc, note));
+                }
+                match &mut all {
+                    Some(a) => a.combine(err),
+                    None => all = Some(err),
+                }
+            }
+            all.map(|e| e.to_compile_error()).unwrap_or_default().into()
+        }
+    }
+}
+
+/// A `syn::Error` underlining the range `loc` (first to last token).
+fn spanned(loc: costate_codegen::model::spec::Loc, message: &str) -> syn::Error {
+    let range: proc_macro2::TokenStream = [
+        TokenTree::Punct(proc_macro2::Punct::new('<', proc_macro2::Spacing::Alone)),
+        TokenTree::Punct(proc_macro2::Punct::new('>', proc_macro2::Spacing::Alone)),
+    ]
+    .into_iter()
+    .zip([loc.start, loc.end])
+    .map(|(mut t, s)| {
+        t.set_span(s);
+        t
+    })
+    .collect();
+    syn::Error::new_spanned(range, message)
+}

@@ -6,6 +6,7 @@
 
 pub mod cli;
 pub mod missions;
+pub mod polar;
 pub mod registry;
 
 pub use costate_runtime as runtime;

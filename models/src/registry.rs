@@ -4,7 +4,7 @@ use costate_runtime::Model;
 
 /// All registered models, in the order `costate list` prints them.
 pub fn models() -> Vec<&'static dyn Model> {
-    Vec::new()
+    vec![&crate::polar::polar_mass::PolarMass]
 }
 
 /// Look a model up by its registered name.

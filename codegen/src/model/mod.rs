@@ -1,3 +1,51 @@
 //! Model-level derivation and emission: from a model specification (built by the
 //! `hamiltonian!` parser) to canonical equations, closed-loop Jacobian, function
 //! gradients, generated checks and audit text.
+//!
+//! The pipeline, one module per step:
+//!
+//! 1. [`spec`]: the parsed model (the macro builds it; every node keeps its
+//!    source location);
+//! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
+//!    [`ModelError`]s at the offending tokens;
+//! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
+//! 4. [`derive`]: `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
+//!    fixed, then the control laws substituted, then the closed-loop Jacobian
+//!    and parameter Jacobian, H with the law, function gradients;
+//! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
+//! 6. [`emit`]: `impl Model`, `impl DualModel` and the `#[cfg(test)]` checks.
+
+pub mod audit;
+pub mod builtins;
+pub mod check;
+pub mod derive;
+pub mod emit;
+pub mod error;
+pub mod lower;
+pub mod spec;
+
+#[cfg(test)]
+mod tests;
+
+pub use audit::Audit;
+pub use derive::Derived;
+pub use error::ModelError;
+pub use spec::ModelSpec;
+
+use proc_macro2::TokenStream;
+
+/// Checks, derives and emits a model: the whole of `hamiltonian!` after parsing.
+pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
+    let checked = check::check(spec)?;
+    let derived = derive::derive(&checked);
+    let audit = audit::audit(&checked, &derived);
+    Ok(emit::emit(&checked, &derived, &audit))
+}
+
+/// Checks and derives a model and returns its audit (for tools and timings).
+pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
+    let checked = check::check(spec)?;
+    let derived = derive::derive(&checked);
+    let audit = audit::audit(&checked, &derived);
+    Ok((derived, audit))
+}

@@ -1,0 +1,190 @@
+//! The audit: the derived equations as text and LaTeX, built at expansion time
+//! so that a reviewer can hold them against a paper (`costate audit MODEL`).
+
+use crate::{ExprId, OpCount, Program};
+
+use super::check::Checked;
+use super::derive::Derived;
+
+/// Audit strings and operation counts of a derived model.
+#[derive(Debug, Clone)]
+pub struct Audit {
+    pub text: String,
+    pub latex: String,
+    pub rhs_ops: OpCount,
+    pub jacobian_ops: OpCount,
+    /// Right-hand side and Jacobian computed together (shared temporaries).
+    pub both_ops: OpCount,
+}
+
+/// Nonzero entries of a matrix, with names `d row / d column`.
+fn nonzero(
+    d: &Derived,
+    rows: &[Vec<ExprId>],
+    row_names: &[String],
+    col_names: &[String],
+) -> (Vec<ExprId>, Vec<String>) {
+    let g = &d.lowered.g;
+    let mut outs = Vec::new();
+    let mut names = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            if g.as_const(e) != Some(0.0) {
+                outs.push(e);
+                names.push(format!("d({})/d({})", row_names[i], col_names[j]));
+            }
+        }
+    }
+    (outs, names)
+}
+
+/// Builds the audit of a derived model.
+pub fn audit(m: &Checked, d: &Derived) -> Audit {
+    let l = &d.lowered;
+    let g = &l.g;
+    let name_of = |s| g.sym_name(s).to_string();
+    let order: Vec<String> = l.y.iter().map(|&s| name_of(s)).collect();
+    let porder: Vec<String> = l.p.iter().map(|&s| name_of(s)).collect();
+    let rates: Vec<String> = order.iter().map(|n| format!("{n}'")).collect();
+    let control_names: Vec<String> = d.control_map.iter().map(|(s, _)| name_of(*s)).collect();
+
+    let open = Program::new(g, &d.rhs_open);
+    let laws: Vec<ExprId> = d.control_map.iter().map(|(_, e)| *e).collect();
+    let laws_prog = Program::new(g, &laws);
+    let rhs_prog = Program::new(g, &d.rhs);
+    let (jac_outs, jac_names) = nonzero(d, &d.jacobian, &rates, &order);
+    let jac_prog = Program::new(g, &jac_outs);
+    let (pjac_outs, pjac_names) = nonzero(d, &d.param_jacobian, &rates, &porder);
+    let pjac_prog = Program::new(g, &pjac_outs);
+    let both: Vec<ExprId> = d.rhs.iter().chain(&jac_outs).copied().collect();
+    let both_prog = Program::new(g, &both);
+    let h_prog = Program::new(g, &[d.hamiltonian]);
+
+    let mut f_outs = Vec::new();
+    let mut f_names = Vec::new();
+    for ((f, grad), decl) in d
+        .functions
+        .iter()
+        .zip(&d.function_gradients)
+        .zip(&m.functions)
+    {
+        f_outs.push(*f);
+        f_names.push(decl.name.text.clone());
+        let cols: Vec<String> = order
+            .iter()
+            .cloned()
+            .chain([m.independent.text.clone()])
+            .collect();
+        let (o, n) = nonzero(
+            d,
+            std::slice::from_ref(grad),
+            std::slice::from_ref(&decl.name.text),
+            &cols,
+        );
+        f_outs.extend(o);
+        f_names.extend(n);
+    }
+    let f_prog = Program::new(g, &f_outs);
+
+    let spec = m.spec;
+    let mut header = format!(
+        "model {} ({}), independent variable {}\n",
+        spec.name, spec.type_name, m.independent.text
+    );
+    let list = |items: Vec<String>| {
+        if items.is_empty() {
+            "none".to_string()
+        } else {
+            items.join(", ")
+        }
+    };
+    header.push_str(&format!(
+        "states (costates): {}\n",
+        list(
+            m.states
+                .iter()
+                .map(|s| format!("{} ({})", s.name.text, s.costate.text))
+                .collect()
+        )
+    ));
+    header.push_str(&format!("y = [{}]\n", order.join(", ")));
+    header.push_str(&format!(
+        "p = [{}] (parameters, then inputs)\n",
+        porder.join(", ")
+    ));
+    header.push_str(&format!(
+        "inputs: {}\ncontrols: {}\n",
+        list(m.inputs.iter().map(|(n, _)| n.text.clone()).collect()),
+        list(control_names.clone())
+    ));
+
+    let mut declared = String::from("As declared:\n");
+    for letd in &m.lets {
+        declared.push_str(&format!("  let {} = {}\n", letd.name.text, letd.value));
+    }
+    for c in &m.controls {
+        declared.push_str(&format!("  control {} = {}\n", c.name.text, c.value));
+    }
+    declared.push_str(&format!("  H = {}\n", m.hamiltonian));
+    for f in &m.functions {
+        declared.push_str(&format!("  function {} = {}\n", f.name.text, f.value));
+    }
+
+    let (rhs_ops, jacobian_ops, both_ops) = (
+        rhs_prog.op_count(),
+        jac_prog.op_count(),
+        both_prog.op_count(),
+    );
+    let ops = format!(
+        "Operation counts:\n  rhs: {rhs_ops}\n  jacobian: {jacobian_ops}\n  rhs and jacobian together: {both_ops}\n  param jacobian: {}\n",
+        pjac_prog.op_count()
+    );
+
+    let mut text = header.clone();
+    text.push('\n');
+    text.push_str(&declared);
+    text.push_str(
+        "\nCanonical equations, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
+    );
+    text.push_str(&open.to_text(&rates));
+    text.push_str("\nControl laws, in closed form (substituted into the equations above):\n");
+    text.push_str(&laws_prog.to_text(&control_names));
+    text.push_str("\nClosed-loop Jacobian d rhs / d y (nonzero entries):\n");
+    text.push_str(&jac_prog.to_text(&jac_names));
+    text.push_str("\nParameter Jacobian d rhs / d p (nonzero entries):\n");
+    text.push_str(&pjac_prog.to_text(&pjac_names));
+    text.push_str("\nHamiltonian with the control laws substituted:\n");
+    text.push_str(&h_prog.to_text(&["H".to_string()]));
+    if !f_outs.is_empty() {
+        text.push_str("\nBoundary and switching functions and their gradients:\n");
+        text.push_str(&f_prog.to_text(&f_names));
+    }
+    text.push('\n');
+    text.push_str(&ops);
+
+    let mut latex = String::new();
+    for line in header.lines() {
+        latex.push_str(&format!("% {line}\n"));
+    }
+    latex.push_str("% Canonical equations, controls held fixed\n");
+    latex.push_str(&open.to_latex(&rates));
+    latex.push_str("% Control laws\n");
+    latex.push_str(&laws_prog.to_latex(&control_names));
+    latex.push_str("% Closed-loop Jacobian (nonzero entries)\n");
+    latex.push_str(&jac_prog.to_latex(&jac_names));
+    if !f_outs.is_empty() {
+        latex.push_str("% Boundary and switching functions and their gradients\n");
+        latex.push_str(&f_prog.to_latex(&f_names));
+    }
+    for line in ops.lines() {
+        latex.push_str(&format!("% {line}\n"));
+    }
+
+    Audit {
+        text,
+        latex,
+        rhs_ops,
+        jacobian_ops,
+        both_ops,
+    }
+}

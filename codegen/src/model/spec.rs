@@ -1,0 +1,216 @@
+//! The model specification: what the `hamiltonian!` parser builds from the DSL
+//! tokens, before any name is resolved. Every node keeps the source location of
+//! its tokens so that [`super::check`] can point an error at the offending token.
+
+use proc_macro2::{Ident, Span};
+
+/// The source range of a node: first and last token. `proc_macro2::Span::join`
+/// is nightly-only, so ranges are kept as a pair and joined by the macro when it
+/// builds its `syn::Error` (which accepts a start and an end span on stable).
+#[derive(Debug, Clone, Copy)]
+pub struct Loc {
+    pub start: Span,
+    pub end: Span,
+}
+
+impl Loc {
+    /// A single-token location.
+    pub fn at(span: Span) -> Self {
+        Loc {
+            start: span,
+            end: span,
+        }
+    }
+
+    /// The range from the start of `self` to the end of `other`.
+    pub fn to(self, other: Loc) -> Self {
+        Loc {
+            start: self.start,
+            end: other.end,
+        }
+    }
+}
+
+/// A name as written, with its location.
+#[derive(Debug, Clone)]
+pub struct Name {
+    pub text: String,
+    pub loc: Loc,
+}
+
+impl Name {
+    pub fn new(text: impl Into<String>, span: Span) -> Self {
+        Name {
+            text: text.into(),
+            loc: Loc::at(span),
+        }
+    }
+}
+
+/// Whether a quantity is a scalar or a 3-vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Shape {
+    Scalar,
+    Vector3,
+}
+
+impl Shape {
+    /// Scalar slots the quantity occupies.
+    pub const fn len(self) -> usize {
+        match self {
+            Shape::Scalar => 1,
+            Shape::Vector3 => 3,
+        }
+    }
+
+    /// Always false (a shape has at least one slot).
+    pub const fn is_empty(self) -> bool {
+        false
+    }
+
+    /// "a scalar" / "a 3-vector", for error messages.
+    pub const fn article(self) -> &'static str {
+        match self {
+            Shape::Scalar => "a scalar",
+            Shape::Vector3 => "a 3-vector",
+        }
+    }
+}
+
+/// Boundary or switching function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FunctionKind {
+    Boundary,
+    Switching,
+}
+
+/// Binary operators of the expression language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    /// `^`: power. An integer literal exponent becomes `powi`.
+    Pow,
+}
+
+impl BinOp {
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Pow => "^",
+        }
+    }
+}
+
+/// An expression of the DSL.
+#[derive(Debug, Clone)]
+pub enum Expr {
+    /// A numeric literal. `integer` is set when it was written without a
+    /// fractional part or exponent (so `x^2` can become `powi`).
+    Number { value: f64, integer: bool, loc: Loc },
+    /// A reference to a declared name.
+    Name(Name),
+    /// Unary minus; `loc` covers the operator and the operand.
+    Neg { arg: Box<Expr>, loc: Loc },
+    /// `lhs op rhs`; `op_loc` is the operator token.
+    Binary {
+        op: BinOp,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+        op_loc: Loc,
+    },
+    /// `func(args...)`; `loc` covers the name through the closing parenthesis.
+    Call {
+        func: Name,
+        args: Vec<Expr>,
+        loc: Loc,
+    },
+    /// `base[index]`; `index_loc` is the index literal.
+    Index {
+        base: Box<Expr>,
+        index: u64,
+        index_loc: Loc,
+        loc: Loc,
+    },
+    /// `[a, b, c]`.
+    Vector { items: Vec<Expr>, loc: Loc },
+}
+
+impl Expr {
+    /// The whole expression's source range.
+    pub fn loc(&self) -> Loc {
+        match self {
+            Expr::Number { loc, .. }
+            | Expr::Neg { loc, .. }
+            | Expr::Call { loc, .. }
+            | Expr::Index { loc, .. }
+            | Expr::Vector { loc, .. } => *loc,
+            Expr::Name(n) => n.loc,
+            Expr::Binary { lhs, rhs, .. } => lhs.loc().to(rhs.loc()),
+        }
+    }
+}
+
+/// A sample range `name in low..high` for the generated checks.
+#[derive(Debug, Clone)]
+pub struct Sample {
+    pub name: Name,
+    pub low: Expr,
+    pub high: Expr,
+}
+
+/// One declaration of the model body, in source order.
+#[derive(Debug, Clone)]
+pub enum Decl {
+    /// `independent t;`
+    Independent { name: Name, keyword: Loc },
+    /// `param gm, n: vec3;`
+    Param { name: Name, shape: Shape },
+    /// `input a;` (a time-dependent input supplied by the runtime)
+    Input { name: Name, shape: Shape },
+    /// `state r: vec3 -> mu;` (`costate` is `None` when the arrow is missing,
+    /// reported by the checker so that the message can say how to fix it).
+    State {
+        name: Name,
+        costate: Option<Name>,
+        shape: Shape,
+    },
+    /// `let p = ...;`
+    Let { name: Name, value: Expr },
+    /// `control f: vec3 = ...;` (the shape annotation is optional).
+    Control {
+        name: Name,
+        shape: Option<(Shape, Loc)>,
+        value: Expr,
+    },
+    /// `hamiltonian = ...;`
+    Hamiltonian { keyword: Loc, value: Expr },
+    /// `boundary name = ...;` or `switching name = ...;`
+    Function {
+        kind: FunctionKind,
+        name: Name,
+        value: Expr,
+    },
+    /// `sample r in 0.8..1.6, m in 0.5..1.0;`
+    Sample(Sample),
+}
+
+/// A whole model as parsed.
+#[derive(Debug, Clone)]
+pub struct ModelSpec {
+    /// Doc-comment lines (without the leading `///`), emitted on the type.
+    pub doc: Vec<String>,
+    /// The Rust type to generate.
+    pub type_name: Ident,
+    /// The registered model name (`polar_mass`).
+    pub name: String,
+    pub name_loc: Loc,
+    pub decls: Vec<Decl>,
+    /// Where to report "missing X" errors (the `model` line).
+    pub header_loc: Loc,
+}

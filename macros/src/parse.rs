@@ -1,0 +1,485 @@
+//! Tokens to [`ModelSpec`]: syntax only. Names, shapes and dependencies are
+//! checked by `costate_codegen::model::check`, which knows every declaration.
+
+use costate_codegen::model::spec::{
+    BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Sample, Shape,
+};
+use proc_macro2::Span;
+use syn::parse::{Parse, ParseStream};
+use syn::{bracketed, parenthesized, Attribute, Ident, LitFloat, LitInt, LitStr, Token};
+
+/// The statement keywords, for "expected one of" messages.
+const KEYWORDS: &str = "`independent`, `param`, `input`, `state`, `let`, `control`, `hamiltonian`, `boundary`, `switching` or `sample`";
+
+pub struct Parsed(pub ModelSpec);
+
+impl Parse for Parsed {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let attrs = input.call(Attribute::parse_outer)?;
+        let mut doc = Vec::new();
+        for attr in &attrs {
+            match &attr.meta {
+                syn::Meta::NameValue(nv) if attr.path().is_ident("doc") => {
+                    if let syn::Expr::Lit(syn::ExprLit {
+                        lit: syn::Lit::Str(s), ..
+                    }) = &nv.value
+                    {
+                        doc.push(s.value());
+                        continue;
+                    }
+                    return Err(syn::Error::new_spanned(attr, "only `///` doc comments may precede `model`"));
+                }
+                _ => {
+                    return Err(syn::Error::new_spanned(
+                        attr,
+                        "only `///` doc comments may precede `model`; attributes are not supported here",
+                    ))
+                }
+            }
+        }
+        let kw: Ident = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "a model starts with `model TypeName = \"registered_name\";`",
+            )
+        })?;
+        if kw != "model" {
+            return Err(syn::Error::new(
+                kw.span(),
+                format!("expected `model`, found `{kw}`: a model starts with `model TypeName = \"registered_name\";`"),
+            ));
+        }
+        let type_name: Ident = input.parse()?;
+        input.parse::<Token![=]>().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected `=` and the registered name: `model TypeName = \"registered_name\";`",
+            )
+        })?;
+        let name: LitStr = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                "expected the registered model name as a string, e.g. `\"polar_mass\"`",
+            )
+        })?;
+        let text = name.value();
+        if text.is_empty()
+            || !text
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+            || text.starts_with(|c: char| c.is_ascii_digit())
+        {
+            return Err(syn::Error::new(
+                name.span(),
+                "a registered model name is lowercase letters, digits and underscores, starting with a letter (e.g. \"polar_mass\")",
+            ));
+        }
+        semicolon(input, "the `model` line")?;
+        let mut decls = Vec::new();
+        while !input.is_empty() {
+            statement(input, &mut decls)?;
+        }
+        Ok(Parsed(ModelSpec {
+            doc,
+            header_loc: Loc {
+                start: kw.span(),
+                end: type_name.span(),
+            },
+            type_name,
+            name: text,
+            name_loc: Loc::at(name.span()),
+            decls,
+        }))
+    }
+}
+
+fn semicolon(input: ParseStream, what: &str) -> syn::Result<()> {
+    input
+        .parse::<Token![;]>()
+        .map(|_| ())
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `;` to end {what}")))
+}
+
+fn name(ident: &Ident) -> Name {
+    Name::new(ident.to_string(), ident.span())
+}
+
+fn shape(input: ParseStream) -> syn::Result<(Shape, Loc)> {
+    let ident: Ident = input.parse().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            "expected a shape after `:`: `vec3` (a 3-vector) or `scalar`",
+        )
+    })?;
+    let shape = match ident.to_string().as_str() {
+        "vec3" => Shape::Vector3,
+        "scalar" => Shape::Scalar,
+        other => {
+            return Err(syn::Error::new(
+                ident.span(),
+                format!("unknown shape `{other}`: write `vec3` for a 3-vector, or leave the annotation out for a scalar"),
+            ))
+        }
+    };
+    Ok((shape, Loc::at(ident.span())))
+}
+
+fn optional_shape(input: ParseStream) -> syn::Result<Option<(Shape, Loc)>> {
+    if input.peek(Token![:]) {
+        input.parse::<Token![:]>()?;
+        Ok(Some(shape(input)?))
+    } else {
+        Ok(None)
+    }
+}
+
+fn declared_name(input: ParseStream, what: &str) -> syn::Result<Ident> {
+    input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected the name of the {what}")))
+}
+
+fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
+    if input.peek(Token![let]) {
+        input.parse::<Token![let]>()?;
+        let ident = declared_name(input, "definition (`let p = ...;`)")?;
+        equals(input, &ident)?;
+        let value = expr(input)?;
+        semicolon(input, "the `let` definition")?;
+        decls.push(Decl::Let {
+            name: name(&ident),
+            value,
+        });
+        return Ok(());
+    }
+    let kw: Ident = input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), format!("expected a declaration: {KEYWORDS}")))?;
+    match kw.to_string().as_str() {
+        "independent" => {
+            let ident = declared_name(input, "independent variable (`independent t;`)")?;
+            semicolon(input, "the `independent` line")?;
+            decls.push(Decl::Independent {
+                name: name(&ident),
+                keyword: Loc::at(kw.span()),
+            });
+        }
+        "param" | "input" => {
+            let is_param = kw == "param";
+            loop {
+                let ident = declared_name(input, if is_param { "parameter" } else { "input" })?;
+                let shape = optional_shape(input)?.map_or(Shape::Scalar, |(s, _)| s);
+                let name = name(&ident);
+                decls.push(if is_param {
+                    Decl::Param { name, shape }
+                } else {
+                    Decl::Input { name, shape }
+                });
+                if !input.peek(Token![,]) {
+                    break;
+                }
+                input.parse::<Token![,]>()?;
+            }
+            semicolon(input, if is_param { "the `param` line" } else { "the `input` line" })?;
+        }
+        "state" => {
+            loop {
+                let ident = declared_name(input, "state (`state r -> lam_r;`)")?;
+                let shape = optional_shape(input)?.map_or(Shape::Scalar, |(s, _)| s);
+                let costate = if input.peek(Token![->]) {
+                    input.parse::<Token![->]>()?;
+                    let c: Ident = input.parse().map_err(|e| {
+                        syn::Error::new(e.span(), format!("expected the name of the costate of `{ident}` after `->`"))
+                    })?;
+                    Some(name(&c))
+                } else {
+                    None
+                };
+                decls.push(Decl::State {
+                    name: name(&ident),
+                    costate,
+                    shape,
+                });
+                if !input.peek(Token![,]) {
+                    break;
+                }
+                input.parse::<Token![,]>()?;
+            }
+            semicolon(input, "the `state` line")?;
+        }
+        "control" => {
+            let ident = declared_name(input, "control (`control u = ...;`)")?;
+            let shape = optional_shape(input)?;
+            equals(input, &ident)?;
+            let value = expr(input)?;
+            semicolon(input, "the control law")?;
+            decls.push(Decl::Control {
+                name: name(&ident),
+                shape,
+                value,
+            });
+        }
+        "hamiltonian" => {
+            equals(input, &kw)?;
+            let value = expr(input)?;
+            semicolon(input, "the Hamiltonian")?;
+            decls.push(Decl::Hamiltonian {
+                keyword: Loc::at(kw.span()),
+                value,
+            });
+        }
+        "boundary" | "switching" => {
+            let kind = if kw == "boundary" {
+                FunctionKind::Boundary
+            } else {
+                FunctionKind::Switching
+            };
+            let ident = declared_name(input, &format!("{kw} function (`{kw} name = ...;`)"))?;
+            equals(input, &ident)?;
+            let value = expr(input)?;
+            semicolon(input, &format!("the {kw} function"))?;
+            decls.push(Decl::Function {
+                kind,
+                name: name(&ident),
+                value,
+            });
+        }
+        "sample" => {
+            loop {
+                let ident = declared_name(input, "variable to sample (`sample r in 0.8..1.6;`)")?;
+                input.parse::<Token![in]>().map_err(|e| {
+                    syn::Error::new(e.span(), format!("expected `in` and a range: `sample {ident} in 0.5..1.5;`"))
+                })?;
+                let low = expr(input)?;
+                input
+                    .parse::<Token![..]>()
+                    .map_err(|e| syn::Error::new(e.span(), "expected `..` between the ends of the range (`0.5..1.5`)"))?;
+                let high = expr(input)?;
+                decls.push(Decl::Sample(Sample {
+                    name: name(&ident),
+                    low,
+                    high,
+                }));
+                if !input.peek(Token![,]) {
+                    break;
+                }
+                input.parse::<Token![,]>()?;
+            }
+            semicolon(input, "the `sample` line")?;
+        }
+        "model" => {
+            return Err(syn::Error::new(
+                kw.span(),
+                "a second `model` line: one `hamiltonian!` invocation declares one model; start another invocation for another model",
+            ))
+        }
+        other => {
+            return Err(syn::Error::new(
+                kw.span(),
+                format!("unknown declaration `{other}`: expected {KEYWORDS}"),
+            ))
+        }
+    }
+    Ok(())
+}
+
+fn equals(input: ParseStream, after: &Ident) -> syn::Result<()> {
+    input
+        .parse::<Token![=]>()
+        .map(|_| ())
+        .map_err(|e| syn::Error::new(e.span(), format!("expected `=` after `{after}`")))
+}
+
+/// `expr := term (("+" | "-") term)*`
+fn expr(input: ParseStream) -> syn::Result<Expr> {
+    let mut lhs = term(input)?;
+    loop {
+        let (op, span) = if input.peek(Token![+]) {
+            (BinOp::Add, input.parse::<Token![+]>()?.span)
+        } else if input.peek(Token![-]) && !input.peek(Token![->]) {
+            (BinOp::Sub, input.parse::<Token![-]>()?.span)
+        } else {
+            return Ok(lhs);
+        };
+        let rhs = term(input)?;
+        lhs = binary(op, lhs, rhs, span);
+    }
+}
+
+/// `term := unary (("*" | "/") unary)*`
+fn term(input: ParseStream) -> syn::Result<Expr> {
+    let mut lhs = unary(input)?;
+    loop {
+        let (op, span) = if input.peek(Token![*]) {
+            (BinOp::Mul, input.parse::<Token![*]>()?.span)
+        } else if input.peek(Token![/]) {
+            (BinOp::Div, input.parse::<Token![/]>()?.span)
+        } else {
+            return Ok(lhs);
+        };
+        if op == BinOp::Mul && input.peek(Token![*]) {
+            return Err(syn::Error::new(
+                input.span(),
+                "`**` is not an operator: write powers with `^`, e.g. `r^2`",
+            ));
+        }
+        let rhs = unary(input)?;
+        lhs = binary(op, lhs, rhs, span);
+    }
+}
+
+/// `unary := "-" unary | power` (so `-x^2` is `-(x^2)`, as in the papers)
+fn unary(input: ParseStream) -> syn::Result<Expr> {
+    if input.peek(Token![-]) {
+        let minus = input.parse::<Token![-]>()?;
+        let arg = unary(input)?;
+        let loc = Loc::at(minus.span).to(arg.loc());
+        return Ok(Expr::Neg {
+            arg: Box::new(arg),
+            loc,
+        });
+    }
+    power(input)
+}
+
+/// `power := postfix ("^" unary)?`, right-associative.
+fn power(input: ParseStream) -> syn::Result<Expr> {
+    let base = postfix(input)?;
+    if input.peek(Token![^]) {
+        let caret = input.parse::<Token![^]>()?;
+        let exponent = unary(input)?;
+        return Ok(binary(BinOp::Pow, base, exponent, caret.span));
+    }
+    Ok(base)
+}
+
+fn binary(op: BinOp, lhs: Expr, rhs: Expr, span: Span) -> Expr {
+    Expr::Binary {
+        op,
+        lhs: Box::new(lhs),
+        rhs: Box::new(rhs),
+        op_loc: Loc::at(span),
+    }
+}
+
+/// `postfix := primary ("[" integer "]")*`
+fn postfix(input: ParseStream) -> syn::Result<Expr> {
+    let mut e = primary(input)?;
+    while input.peek(syn::token::Bracket) {
+        let content;
+        let brackets = bracketed!(content in input);
+        let lit: LitInt = content.parse().map_err(|err| {
+            syn::Error::new(
+                err.span(),
+                "a component index must be the literal 0, 1 or 2",
+            )
+        })?;
+        if !content.is_empty() {
+            return Err(syn::Error::new(
+                content.span(),
+                "a component index must be the literal 0, 1 or 2",
+            ));
+        }
+        let index = lit.base10_parse::<u64>().map_err(|_| {
+            syn::Error::new(
+                lit.span(),
+                "a component index must be the literal 0, 1 or 2",
+            )
+        })?;
+        let loc = e.loc().to(Loc::at(brackets.span.close()));
+        e = Expr::Index {
+            base: Box::new(e),
+            index,
+            index_loc: Loc::at(lit.span()),
+            loc,
+        };
+    }
+    Ok(e)
+}
+
+fn number(digits: &str, suffix: &str, span: Span, integer: bool) -> syn::Result<Expr> {
+    if !suffix.is_empty() {
+        return Err(syn::Error::new(
+            span,
+            format!("number suffixes such as `{suffix}` are not allowed: every number is an f64, write `2` or `2.0`"),
+        ));
+    }
+    let value: f64 = digits
+        .parse()
+        .map_err(|_| syn::Error::new(span, "this number cannot be read as an f64"))?;
+    if !value.is_finite() {
+        return Err(syn::Error::new(span, "this number is too large for an f64"));
+    }
+    Ok(Expr::Number {
+        value,
+        integer,
+        loc: Loc::at(span),
+    })
+}
+
+fn primary(input: ParseStream) -> syn::Result<Expr> {
+    if input.peek(LitInt) {
+        let lit: LitInt = input.parse()?;
+        return number(lit.base10_digits(), lit.suffix(), lit.span(), true);
+    }
+    if input.peek(LitFloat) {
+        let lit: LitFloat = input.parse()?;
+        return number(lit.base10_digits(), lit.suffix(), lit.span(), false);
+    }
+    if input.peek(syn::token::Paren) {
+        let content;
+        parenthesized!(content in input);
+        let e = expr(&content)?;
+        if !content.is_empty() {
+            return Err(content.error("expected `)`: an operator is missing or misplaced"));
+        }
+        return Ok(e);
+    }
+    if input.peek(syn::token::Bracket) {
+        let content;
+        let brackets = bracketed!(content in input);
+        let items = list(&content)?;
+        return Ok(Expr::Vector {
+            items,
+            loc: Loc {
+                start: brackets.span.open(),
+                end: brackets.span.close(),
+            },
+        });
+    }
+    if input.peek(Ident) {
+        let ident: Ident = input.parse()?;
+        if input.peek(syn::token::Paren) {
+            let content;
+            let parens = parenthesized!(content in input);
+            let args = list(&content)?;
+            return Ok(Expr::Call {
+                func: name(&ident),
+                args,
+                loc: Loc {
+                    start: ident.span(),
+                    end: parens.span.close(),
+                },
+            });
+        }
+        return Ok(Expr::Name(name(&ident)));
+    }
+    Err(input.error(
+        "expected an expression: a number, a name, a call such as `sqrt(x)`, a parenthesised expression or a vector `[a, b, c]`",
+    ))
+}
+
+/// Comma-separated expressions (a trailing comma is allowed).
+fn list(content: ParseStream) -> syn::Result<Vec<Expr>> {
+    let mut items = Vec::new();
+    while !content.is_empty() {
+        items.push(expr(content)?);
+        if content.is_empty() {
+            break;
+        }
+        content
+            .parse::<Token![,]>()
+            .map_err(|e| syn::Error::new(e.span(), "expected `,` between items"))?;
+    }
+    Ok(items)
+}
