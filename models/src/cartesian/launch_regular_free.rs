@@ -28,8 +28,11 @@
 //! - Appendix B's final-condition partials (B14) print, in the jump of
 //!   `delta(lambda-hat . f)` at `t3`, the term `(lambda-hat . f) lambda-hat / lambda`
 //!   (a vector in a scalar equation); the rate of `lambda-hat . f` gives
-//!   `(lambda-hat . f)(lambda-hat . mu) / lambda`. That formula belongs to the
-//!   runtime's junction code, not to this model.
+//!   `(lambda-hat . f)(lambda-hat . mu) / lambda`. Both t3 end-condition partials
+//!   there also subtract `rate * delta t3`, following the sign of (B12) as
+//!   printed; the variation of a value taken at the moving end of this arc is
+//!   `delta x + x-dot^- delta t3` (see `launch_singular_planar` on (B12)). These
+//!   formulas belong to the runtime's junction code, not to this model.
 
 use costate_macros::hamiltonian;
 

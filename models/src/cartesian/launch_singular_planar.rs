@@ -41,8 +41,15 @@
 //!   (B10), `(ld - (ld.n)n)/sqrt(1 - (lh.n)^2) + [lh - (lh.n)n](lh.n)(ld.n)/[1 - (lh.n)^2]^(3/2)`
 //!   with `lh` = lambda-hat and `ld` = its rate printed just below), and the
 //!   jump it feeds is printed `(delta f)^+ = (delta f)^- + (f^+ - f^-) delta t1`
-//!   where (B12) requires `(f-dot^+ - f-dot^-) delta t1` (f is continuous).
-//!   The label (B12) is also used twice.
+//!   where a rate difference is meant (f is continuous).
+//! - **(B12)** itself prints `(delta x)^+ = (delta x)^- + (x-dot^+ - x-dot^-) delta t`.
+//!   The sign is reversed: when the switch moves later by `delta t` the old rate
+//!   acts for `delta t` longer, so `(delta x)^+ = (delta x)^- + (x-dot^- - x-dot^+) delta t`
+//!   (take `x' = 0` before and `x' = 1` after `t1`: `x = t - t1`, `dx/dt1 = -1`).
+//!   The paper's own jump of `delta v` at t3, `+a (f - lambda-hat)^- delta t3`,
+//!   has this correct sign; the jump of `delta f` at t1 above and the t3
+//!   end-condition partials before (B14) were written with the printed one. The
+//!   label (B12) is also used twice. (Runtime matters, not this model's.)
 
 use costate_macros::hamiltonian;
 
