@@ -4,8 +4,10 @@
 //! `hamiltonian!`), `registry` (models by name), `missions` (boundary-value
 //! problems assembled from models), `cli` (the `costate` program's commands).
 
+pub mod cartesian;
 pub mod cli;
 pub mod missions;
+pub mod orbital;
 pub mod polar;
 pub mod registry;
 

@@ -4,7 +4,15 @@ use costate_runtime::Model;
 
 /// All registered models, in the order `costate list` prints them.
 pub fn models() -> Vec<&'static dyn Model> {
-    vec![&crate::polar::polar_mass::PolarMass]
+    vec![
+        &crate::polar::polar_mass::PolarMass,
+        &crate::polar::polar_veubeke::PolarVeubeke,
+        &crate::orbital::orbital_veubeke::OrbitalVeubeke,
+        &crate::cartesian::launch_singular_planar::LaunchSingularPlanar,
+        &crate::cartesian::launch_regular_planar::LaunchRegularPlanar,
+        &crate::cartesian::launch_regular_free::LaunchRegularFree,
+        &crate::cartesian::space_tug::SpaceTug,
+    ]
 }
 
 /// Look a model up by its registered name.
