@@ -219,4 +219,36 @@ fn main() {
             }
         );
     }
+
+    println!("\nrobustness: 20 guesses, each unknown of the solution scaled by 1 + U(-0.2, 0.2), splitmix64 seed 20261213");
+    let mut rng = SplitMix(20261213);
+    let (mut ok, mut steps) = (0, 0);
+    for _ in 0..20 {
+        let mut m = MaxRadius::new(model);
+        for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
+            *g = zi * (1.0 + 0.2 * (2.0 * rng.next() - 1.0));
+        }
+        let (o, _, _) = m.run().unwrap();
+        if o.converged && (o.figure("r_tf").unwrap() - outcome.figure("r_tf").unwrap()).abs() < 1e-9
+        {
+            ok += 1;
+            steps += o.iterations;
+        }
+    }
+    println!(
+        "converged to the same solution: {ok} of 20, mean Newton steps {:.1}",
+        steps as f64 / ok.max(1) as f64
+    );
+}
+
+/// The generator of `models/tests/max_radius.rs`, same seed, same guesses.
+struct SplitMix(u64);
+impl SplitMix {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
 }

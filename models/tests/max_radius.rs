@@ -20,7 +20,7 @@ fn mission() -> MaxRadius {
     }
 }
 
-/// Bryson and Ho's figure 2.5.2 gives r(tf) = 1.525 (three decimals printed).
+/// Bryson and Ho (section 2.5) give r(tf) = 1.525 (three decimals printed).
 const R_TF_PUBLISHED: f64 = 1.525;
 
 #[test]
@@ -211,4 +211,11 @@ fn hand_reference_and_registered_model_agree() {
     for i in 0..10 {
         assert!((a[i] - b[i]).abs() < 1e-14, "rhs[{i}] {} vs {}", a[i], b[i]);
     }
+    let (mut ja, mut jb) = (vec![0.0; 100], vec![0.0; 100]);
+    HAND.jacobian(0.0, &y, &p, &mut ja);
+    gen.jacobian(0.0, &y, &p, &mut jb);
+    for i in 0..100 {
+        assert!((ja[i] - jb[i]).abs() < 1e-13, "jacobian[{i}] {} vs {}", ja[i], jb[i]);
+    }
+    assert!((HAND.hamiltonian(0.0, &y, &p) - gen.hamiltonian(0.0, &y, &p)).abs() < 1e-14);
 }

@@ -52,7 +52,7 @@
 //! **Initial guess** (generic, not the answer): every unknown costate `= 1`.
 //! Change it with `--set lam_r0=...` (and `lam_u0`, `lam_v0`, `lam_m0`).
 //!
-//! Bryson and Ho report `r(tf) = 1.525` (their figure 2.5.2); the tests compare
+//! Bryson and Ho report `r(tf) = 1.525` (section 2.5); the tests compare
 //! with that value, with the tolerance of its printed digits.
 
 use std::path::{Path, PathBuf};
