@@ -215,7 +215,12 @@ fn hand_reference_and_registered_model_agree() {
     HAND.jacobian(0.0, &y, &p, &mut ja);
     gen.jacobian(0.0, &y, &p, &mut jb);
     for i in 0..100 {
-        assert!((ja[i] - jb[i]).abs() < 1e-13, "jacobian[{i}] {} vs {}", ja[i], jb[i]);
+        assert!(
+            (ja[i] - jb[i]).abs() < 1e-13,
+            "jacobian[{i}] {} vs {}",
+            ja[i],
+            jb[i]
+        );
     }
     assert!((HAND.hamiltonian(0.0, &y, &p) - gen.hamiltonian(0.0, &y, &p)).abs() < 1e-14);
 }
