@@ -325,3 +325,24 @@ fn event_on_an_exact_interpolant_is_located_to_rounding() {
     );
     assert!((y[0] - target).abs() < 4.0 * f64::EPSILON);
 }
+
+#[test]
+fn events_cost_nothing_on_steps_without_a_crossing() {
+    // The interpolant is built only on a step where some g changed sign, so a
+    // never-crossing event leaves the evaluation count unchanged, and a single
+    // crossing adds exactly the three dense-output stages.
+    let run = |events: &mut [Event<'_>]| {
+        let mut y = exact(0.0);
+        let mut integ = Dop853::new(Options::new(1e-11, 1e-11));
+        integ
+            .integrate(&mut oscillator, 0.0, 1.0, &mut y, events, &mut ())
+            .unwrap()
+            .stats
+    };
+    let plain = run(&mut []);
+    let never = run(&mut [Event::new(|_t, y: &[f64]| y[0] - 100.0)]);
+    assert_eq!(plain, never);
+    let once = run(&mut [Event::new(|t, _y: &[f64]| t - 0.5).terminal(false)]);
+    assert_eq!(once.accepted, plain.accepted);
+    assert_eq!(once.evaluations, plain.evaluations + 3);
+}

@@ -8,7 +8,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use common::kepler::{periapsis_state, Kepler};
-use costate_runtime::integrate::{Dop853, Options};
+use costate_runtime::integrate::{Dop853, Event, Options};
 use costate_runtime::variational::Propagator;
 
 struct Counting;
@@ -69,9 +69,17 @@ fn propagations_allocate_nothing_after_warm_up() {
     prop.propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut [])
         .unwrap();
 
+    // Events are boxed once, when created; using them allocates nothing.
+    let mut events = [Event::new(|_t, z: &[f64]| z[0] - 0.5).terminal(false)];
+    prop.propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut events)
+        .unwrap();
+
     let mut steps = 0;
     let n = allocations(|| {
         for _ in 0..3 {
+            y = y0;
+            prop.propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut events)
+                .unwrap();
             y = y0;
             let out = prop
                 .propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut [])

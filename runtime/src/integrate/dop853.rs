@@ -164,7 +164,7 @@ impl Dop853 {
             });
         }
         let dir = (t1 - t0).signum();
-        let need_dense = !events.is_empty() || observer.wants_dense();
+        let wants_dense = observer.wants_dense();
 
         sys.rhs(t0, y, &mut self.k[..n]);
         stats.evaluations += 1;
@@ -255,20 +255,28 @@ impl Dop853 {
             facold = err.max(1e-4);
             stats.accepted += 1;
             stats.last_step = h.abs();
-            if need_dense {
+            // The interpolant costs three evaluations: build it only for an
+            // observer that wants it or a step in which an event function
+            // changed sign.
+            let mut dense_built = false;
+            if wants_dense {
                 self.build_dense(sys, t, h, y);
                 stats.evaluations += 3;
+                dense_built = true;
             }
-
-            if !events.is_empty() {
-                if let Some((stop, ts)) = self.handle_events(events, observer, t, t_new, dir)? {
-                    let dense = need_dense.then_some(&self.dense);
+            if !events.is_empty() && self.detect_crossings(events, t_new)? {
+                if !dense_built {
+                    self.build_dense(sys, t, h, y);
+                    stats.evaluations += 3;
+                    dense_built = true;
+                }
+                if let Some((stop, ts)) = self.locate_events(events, observer, t, t_new, dir) {
                     let view = StepView {
                         t_old: t,
                         t: ts,
                         y_old: y,
                         y: &self.y_event,
-                        dense,
+                        dense: Some(&self.dense),
                     };
                     observer.on_step(&view);
                     y.copy_from_slice(&self.y_event);
@@ -277,7 +285,7 @@ impl Dop853 {
             }
 
             let flow = {
-                let dense = need_dense.then_some(&self.dense);
+                let dense = dense_built.then_some(&self.dense);
                 let view = StepView {
                     t_old: t,
                     t: t_new,
@@ -491,18 +499,13 @@ impl Dop853 {
         self.dense.h = h;
     }
 
-    /// Evaluates every event at the end of the step, locates the crossings on
-    /// the interpolant and reports them in time order. Returns the stop
-    /// reason and time if a terminal event (or the observer) ends the step,
-    /// with the state there in `y_event`.
-    fn handle_events<O: Observer + ?Sized>(
+    /// Evaluates every event at the end of the step; marks (with `+inf` in
+    /// `roots`) those whose sign changed in their direction.
+    fn detect_crossings(
         &mut self,
         events: &mut [Event<'_>],
-        observer: &mut O,
-        t: f64,
         t_new: f64,
-        dir: f64,
-    ) -> Result<Option<(Stop, f64)>, IntegrationError> {
+    ) -> Result<bool, IntegrationError> {
         let mut any = false;
         for (i, ev) in events.iter_mut().enumerate() {
             let g = ev.value(t_new, &self.y_new);
@@ -510,28 +513,42 @@ impl Dop853 {
                 return Err(IntegrationError::NonFiniteEvent { index: i, t: t_new });
             }
             self.g_new[i] = g;
-            self.roots[i] = f64::NAN;
-            if ev.direction.crosses(self.g_old[i], g) {
-                any = true;
-                let dense = &self.dense;
-                let buf = &mut self.y_event;
-                let root = brent(
-                    |s| {
-                        dense.eval(s, buf);
-                        ev.value(s, buf)
-                    },
-                    t,
-                    t_new,
-                    self.g_old[i],
-                    g,
-                );
-                self.roots[i] = root;
+            let crossed = ev.direction.crosses(self.g_old[i], g);
+            self.roots[i] = if crossed { f64::INFINITY } else { f64::NAN };
+            any |= crossed;
+        }
+        Ok(any)
+    }
+
+    /// Locates the marked crossings on the interpolant and reports them in
+    /// time order (ties in index order). Returns the stop reason and time if
+    /// a terminal event (or the observer) ends the step, with the state there
+    /// in `y_event`.
+    fn locate_events<O: Observer + ?Sized>(
+        &mut self,
+        events: &mut [Event<'_>],
+        observer: &mut O,
+        t: f64,
+        t_new: f64,
+        dir: f64,
+    ) -> Option<(Stop, f64)> {
+        for (i, ev) in events.iter_mut().enumerate() {
+            if self.roots[i] != f64::INFINITY {
+                continue;
             }
+            let dense = &self.dense;
+            let buf = &mut self.y_event;
+            self.roots[i] = brent(
+                |s| {
+                    dense.eval(s, buf);
+                    ev.value(s, buf)
+                },
+                t,
+                t_new,
+                self.g_old[i],
+                self.g_new[i],
+            );
         }
-        if !any {
-            return Ok(None);
-        }
-        // Report in time order; ties keep index order.
         loop {
             let mut next: Option<usize> = None;
             for i in 0..events.len() {
@@ -543,7 +560,7 @@ impl Dop853 {
                     next = Some(i);
                 }
             }
-            let Some(i) = next else { return Ok(None) };
+            let i = next?;
             let ts = self.roots[i];
             self.roots[i] = f64::NAN;
             if ts == t_new {
@@ -553,10 +570,10 @@ impl Dop853 {
             }
             let flow = observer.on_event(i, ts, &self.y_event);
             if events[i].terminal {
-                return Ok(Some((Stop::Event { index: i }, ts)));
+                return Some((Stop::Event { index: i }, ts));
             }
             if flow == Flow::Stop {
-                return Ok(Some((Stop::Observer, ts)));
+                return Some((Stop::Observer, ts));
             }
         }
     }

@@ -20,8 +20,8 @@ pub struct StepView<'a> {
     pub y_old: &'a [f64],
     /// State at `t`.
     pub y: &'a [f64],
-    /// Interpolant over the step, present when events are active or the
-    /// observer asked for it with [`Observer::wants_dense`].
+    /// Interpolant over the step, present when the observer asked for it
+    /// with [`Observer::wants_dense`] or an event was located in the step.
     pub dense: Option<&'a DenseOutput>,
 }
 
@@ -29,8 +29,8 @@ pub struct StepView<'a> {
 ///
 /// `()` is the observer that watches nothing.
 pub trait Observer {
-    /// Whether [`StepView::dense`] should be filled (costs three extra
-    /// right-hand-side evaluations per step when no events are active).
+    /// Whether [`StepView::dense`] should be filled on every step (costs
+    /// three extra right-hand-side evaluations per step).
     fn wants_dense(&self) -> bool {
         false
     }
