@@ -207,3 +207,19 @@ fn apoapsis_and_periapsis_events_at_half_periods() {
         out.t
     );
 }
+
+#[test]
+fn step_count_grows_like_the_eighth_root_of_the_tolerance() {
+    // For an order-8 controller, the number of steps scales as tol^(-1/8):
+    // four decades of tolerance cost a factor 10^(1/2) ~ 3.2 in steps.
+    let steps = |tol: f64| {
+        let mut y = periapsis(1.0, 0.3);
+        let mut integ = Dop853::new(Options::new(tol, tol));
+        let out = integ
+            .integrate_to(&mut two_body, 0.0, 3.0 * period(GM, 1.0), &mut y)
+            .unwrap();
+        out.stats.accepted as f64
+    };
+    let ratio = steps(1e-13) / steps(1e-9);
+    assert!(ratio > 2.4 && ratio < 4.2, "step ratio {ratio}");
+}

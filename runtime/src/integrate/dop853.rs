@@ -189,12 +189,13 @@ impl Dop853 {
             }
         } * dir;
 
-        let (safety, beta) = (self.options.safety, 0.0_f64);
+        // Hairer's controller with his DOP853 default beta = 0: no PI term,
+        // so the factor depends on the current error only.
+        let safety = self.options.safety;
         let (fac_min, fac_max) = (
             1.0 / self.options.grow_limit,
             1.0 / self.options.shrink_limit,
         );
-        let mut facold = 1e-4_f64;
         let mut reject = false;
         let mut t = t0;
         loop {
@@ -231,7 +232,7 @@ impl Dop853 {
                 continue;
             }
             let fac11 = err.powf(0.125);
-            let fac = (fac11 / facold.powf(beta) / safety).clamp(fac_min, fac_max);
+            let fac = (fac11 / safety).clamp(fac_min, fac_max);
             let mut h_new = h / fac;
             if err > 1.0 {
                 stats.rejected += 1;
@@ -252,7 +253,6 @@ impl Dop853 {
                 }
                 continue;
             }
-            facold = err.max(1e-4);
             stats.accepted += 1;
             stats.last_step = h.abs();
             // The interpolant costs three evaluations: build it only for an
@@ -337,7 +337,10 @@ impl Dop853 {
         observer: &mut O,
     ) -> Result<Stats, IntegrationError> {
         let n = y.len();
-        if !t0.is_finite() || !t1.is_finite() || !all_finite(y) || steps == 0 {
+        if steps == 0 {
+            return Err(IntegrationError::InvalidOption);
+        }
+        if !t0.is_finite() || !t1.is_finite() || !all_finite(y) {
             return Err(IntegrationError::NonFiniteInput);
         }
         self.reserve(n, 0);

@@ -27,7 +27,10 @@ impl Rk4 {
         steps: usize,
         y: &mut [f64],
     ) -> Result<(), IntegrationError> {
-        if !t0.is_finite() || !t1.is_finite() || steps == 0 || y.iter().any(|v| !v.is_finite()) {
+        if steps == 0 {
+            return Err(IntegrationError::InvalidOption);
+        }
+        if !t0.is_finite() || !t1.is_finite() || y.iter().any(|v| !v.is_finite()) {
             return Err(IntegrationError::NonFiniteInput);
         }
         let n = y.len();
