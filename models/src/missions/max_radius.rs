@@ -178,7 +178,7 @@ impl Settings {
             ("m0", self.m0),
         ];
         for (n, v) in positive {
-            if !(v > 0.0) {
+            if v.is_nan() || v <= 0.0 {
                 return Err(format!("{n} must be positive, got {v}"));
             }
         }
@@ -191,7 +191,7 @@ impl Settings {
                 self.m0 - self.mdot * self.tf
             ));
         }
-        if !(self.rtol >= 1e-14 && self.rtol <= 1e-3) {
+        if !(1e-14..=1e-3).contains(&self.rtol) {
             return Err(format!("rtol must be in [1e-14, 1e-3], got {}", self.rtol));
         }
         Ok(())
