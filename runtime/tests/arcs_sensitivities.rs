@@ -466,3 +466,44 @@ fn time_dependent_inputs() {
     );
     assert_matches_differences(&problem, &z, 1e-5);
 }
+
+/// Orbital energy `v.v/2 - gm/r` as an event: the energy cut-off of TN D-5117,
+/// whose `delta t_f = -delta H / H'` in (B14) is the generic `dt = -dg/g'`.
+struct Energy(f64);
+impl EventFunction for Energy {
+    fn value(&self, _t: f64, y: &[f64], _p: &[f64]) -> f64 {
+        0.5 * (y[2] * y[2] + y[3] * y[3]) - 1.0 / y[0] - self.0
+    }
+    fn gradient(&self, _t: f64, y: &[f64], _p: &[f64], g: &mut [f64]) -> f64 {
+        g.fill(0.0);
+        g[0] = 1.0 / (y[0] * y[0]);
+        g[2] = y[2];
+        g[3] = y[3];
+        0.0
+    }
+}
+
+#[test]
+fn energy_cut_off_as_in_b14() {
+    let e = Energy(-0.48);
+    let problem = Problem::single(
+        0.0,
+        initial(),
+        Arc::new(
+            &PM,
+            THRUST.to_vec(),
+            End::Event {
+                surface: Surface::Custom(&e),
+                direction: Direction::Rising,
+                t_max: 10.0,
+            },
+        ),
+        4,
+        options(),
+    );
+    let z = [-1.0, 0.5, 1.2, 0.1];
+    let traj = problem.shoot(&z, true).unwrap();
+    let yf = &traj.last().y;
+    assert!((0.5 * (yf[2] * yf[2] + yf[3] * yf[3]) - 1.0 / yf[0] + 0.48).abs() < 1e-12);
+    assert_matches_differences(&problem, &z, 1e-5);
+}
