@@ -42,7 +42,11 @@ impl Program {
             .collect();
         let outputs: Vec<ExprId> = outputs.iter().map(|&e| local(e)).collect();
         let mut uses = vec![0usize; nodes.len()];
-        for c in nodes.iter().flat_map(|n| n.children()).chain(outputs.iter().copied()) {
+        for c in nodes
+            .iter()
+            .flat_map(|n| n.children())
+            .chain(outputs.iter().copied())
+        {
             uses[c.index()] += 1;
         }
         let mut n_temps = 0;

@@ -23,8 +23,8 @@ use crate::render::{Piece, Prec, Style};
 
 struct Rust<'a> {
     read: &'a dyn Fn(Sym) -> TokenStream,
-    /// The dual scalar type, or `None` for `f64`.
-    dual: Option<&'a TokenStream>,
+    /// The dual scalar type as a path prefix (`D` or `<a::B<C>>`), or `None` for `f64`.
+    dual: Option<TokenStream>,
 }
 
 /// `c` as an `f64` expression.
@@ -93,11 +93,11 @@ impl Style for Rust<'_> {
     type Out = TokenStream;
 
     fn constant(&self, c: f64) -> Piece<TokenStream> {
-        match self.dual {
+        match &self.dual {
             None => f64_lit(c),
             Some(d) => {
                 let l = f64_lit(c).out;
-                Piece::new(quote!(<#d>::from(#l)), Prec::Atom)
+                Piece::new(quote!(#d::from(#l)), Prec::Atom)
             }
         }
     }
@@ -129,8 +129,8 @@ impl Style for Rust<'_> {
 
     fn call(&self, f: Func, a: Piece<TokenStream>) -> Piece<TokenStream> {
         let a = at_least(a, Prec::Atom);
-        let out = match (f, self.dual) {
-            (Func::Sign, Some(d)) => quote!(<#d>::from(#a.re().signum())),
+        let out = match (f, &self.dual) {
+            (Func::Sign, Some(d)) => quote!(#d::from(#a.re().signum())),
             _ => {
                 let m = Ident::new(f.name(), Span::call_site());
                 quote!(#a.#m())
@@ -182,7 +182,10 @@ impl Style for Rust<'_> {
             }
             Op2::Min | Op2::Max if dual => {
                 // f64::min/max semantics on the real parts; each operand evaluated once.
-                let (x, y) = (Ident::new("x", Span::mixed_site()), Ident::new("y", Span::mixed_site()));
+                let (x, y) = (
+                    Ident::new("first", Span::mixed_site()),
+                    Ident::new("second", Span::mixed_site()),
+                );
                 let cmp = if op == Op2::Min { quote!(<) } else { quote!(>) };
                 let (a, b) = (a.out, b.out);
                 let out = quote!({
@@ -194,7 +197,11 @@ impl Style for Rust<'_> {
             Op2::Min | Op2::Max => {
                 let a = at_least(a, Prec::Atom);
                 let b = b.out;
-                let m = if op == Op2::Min { quote!(min) } else { quote!(max) };
+                let m = if op == Op2::Min {
+                    quote!(min)
+                } else {
+                    quote!(max)
+                };
                 Piece::new(quote!(#a.#m(#b)), Prec::Atom)
             }
         }
@@ -203,12 +210,12 @@ impl Style for Rust<'_> {
 
 impl Program {
     fn emit(&self, style: &Rust<'_>, write: &dyn Fn(usize) -> TokenStream) -> TokenStream {
-        let (temps, outs) = self.statements(style);
-        let temps = temps.into_iter().map(|(k, e)| {
+        let st = self.statements(style);
+        let temps = st.temps.into_iter().map(|(k, e)| {
             let t = temp_ident(k);
             quote!(let #t = #e;)
         });
-        let outs = outs.into_iter().map(|(i, e)| {
+        let outs = st.outputs.into_iter().enumerate().map(|(i, e)| {
             let lv = write(i);
             quote!(#lv = #e;)
         });
@@ -235,10 +242,20 @@ impl Program {
         write: &dyn Fn(usize) -> TokenStream,
         scalar: &TokenStream,
     ) -> TokenStream {
+        // `D::from` for a plain identifier, `<path<..>>::from` otherwise.
+        let single_ident = {
+            let mut it = scalar.clone().into_iter();
+            matches!((it.next(), it.next()), (Some(TokenTree::Ident(_)), None))
+        };
+        let prefix = if single_ident {
+            scalar.clone()
+        } else {
+            quote!(<#scalar>)
+        };
         self.emit(
             &Rust {
                 read,
-                dual: Some(scalar),
+                dual: Some(prefix),
             },
             write,
         )

@@ -22,11 +22,7 @@ impl Graph {
 }
 
 /// Value of one node from its operands' values.
-pub(crate) fn eval_node(
-    node: Node,
-    env: &dyn Fn(Sym) -> f64,
-    val: impl Fn(ExprId) -> f64,
-) -> f64 {
+pub(crate) fn eval_node(node: Node, env: &dyn Fn(Sym) -> f64, val: impl Fn(ExprId) -> f64) -> f64 {
     match node {
         Node::Const(c) => c,
         Node::Sym(s) => env(s),

@@ -391,7 +391,9 @@ impl Graph {
                 .fold(1u64, |acc, c| acc.saturating_add(size[&c]));
             size.insert(e, s);
         }
-        roots.iter().fold(0u64, |acc, r| acc.saturating_add(size[r]))
+        roots
+            .iter()
+            .fold(0u64, |acc, r| acc.saturating_add(size[r]))
     }
 }
 

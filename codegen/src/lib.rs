@@ -32,6 +32,7 @@ pub mod eval;
 pub mod ir;
 pub mod model;
 pub mod ops;
+pub mod pretty;
 pub mod print;
 mod render;
 pub mod simplify;

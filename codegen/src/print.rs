@@ -181,10 +181,7 @@ impl Style for Latex<'_> {
                 let a = paren(a, Prec::Atom);
                 return Piece::new(format!("{{{a}}}^{{{}}}", b.out), Prec::Power);
             }
-            Op2::Atan2 => format!(
-                "\\operatorname{{atan2}}\\left({}, {}\\right)",
-                a.out, b.out
-            ),
+            Op2::Atan2 => format!("\\operatorname{{atan2}}\\left({}, {}\\right)", a.out, b.out),
             Op2::Min => format!("\\min\\left({}, {}\\right)", a.out, b.out),
             Op2::Max => format!("\\max\\left({}, {}\\right)", a.out, b.out),
         };
@@ -196,12 +193,12 @@ impl Program {
     /// Plain text: `tK = ...` for every temporary, then `name = ...` for every
     /// output (`out[i]` where `output_names` has no entry).
     pub fn to_text(&self, output_names: &[String]) -> String {
-        let (temps, outs) = self.statements(&Text(self));
+        let st = self.statements(&Text(self));
         let mut s = String::new();
-        for (k, e) in temps {
+        for (k, e) in st.temps {
             s += &format!("t{k} = {e}\n");
         }
-        for (i, e) in outs {
+        for (i, e) in st.outputs.into_iter().enumerate() {
             let name = output_names.get(i).cloned().unwrap_or(format!("out[{i}]"));
             s += &format!("{name} = {e}\n");
         }
@@ -211,12 +208,12 @@ impl Program {
     /// LaTeX `aligned` block, one equation per line. Output names that look like
     /// symbol names (`v[0]`, `lam_r`) are typeset like symbols, others verbatim.
     pub fn to_latex(&self, output_names: &[String]) -> String {
-        let (temps, outs) = self.statements(&Latex(self));
+        let st = self.statements(&Latex(self));
         let mut s = String::from("\\begin{aligned}\n");
-        for (k, e) in temps {
+        for (k, e) in st.temps {
             s += &format!("t_{{{k}}} &= {e} \\\\\n");
         }
-        for (i, e) in outs {
+        for (i, e) in st.outputs.into_iter().enumerate() {
             let name = match output_names.get(i) {
                 Some(n) if n.chars().all(|c| c.is_alphanumeric() || "_[]".contains(c)) => {
                     latex_name(n)

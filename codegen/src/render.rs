@@ -64,22 +64,24 @@ impl Program {
         }
     }
 
-    /// `(temporary number, rendered definition)` in order, then `(output index,
-    /// rendered value)` for every output.
-    pub(crate) fn statements<S: Style>(
-        &self,
-        s: &S,
-    ) -> (Vec<(usize, S::Out)>, Vec<(usize, S::Out)>) {
-        let temps = self
-            .temps()
-            .map(|(k, e)| (k, self.render(s, e, true).out))
-            .collect();
-        let outs = self
-            .outputs
-            .iter()
-            .enumerate()
-            .map(|(i, &e)| (i, self.render(s, e, false).out))
-            .collect();
-        (temps, outs)
+    /// Every temporary's definition in order, then every output's value.
+    pub(crate) fn statements<S: Style>(&self, s: &S) -> Statements<S::Out> {
+        Statements {
+            temps: self
+                .temps()
+                .map(|(k, e)| (k, self.render(s, e, true).out))
+                .collect(),
+            outputs: self
+                .outputs
+                .iter()
+                .map(|&e| self.render(s, e, false).out)
+                .collect(),
+        }
     }
+}
+
+/// A rendered program: `(temporary number, definition)` in order, then the outputs.
+pub(crate) struct Statements<T> {
+    pub temps: Vec<(usize, T)>,
+    pub outputs: Vec<T>,
 }

@@ -11,6 +11,12 @@
 //! Each such rule says so. No rule turns a finite value into a different one;
 //! `sqrt(x^2)` becomes `|x|`, not `x`.
 //!
+//! Zeros are unsigned: constants store `-0.0` as `0.0`, and `x * 0 = 0` drops
+//! the sign `x` would give the zero. The sign of a zero only shows where a
+//! function is discontinuous at it: `1/(+-0) = +-inf` (not finite), `sign(+-0)`
+//! (a kink) and `atan2(+-0, x < 0) = +-pi` (the branch cut); models keep their
+//! arcs away from such points anyway, as from every kink.
+//!
 //! # Rules
 //!
 //! Constants: every operation on constant operands is folded (the folded value
@@ -230,10 +236,7 @@ impl Graph {
             }
             (Func::Abs, Node::Neg(x)) => return self.make_call(Func::Abs, x),
             (Func::Abs, Node::Powi(_, n)) if n % 2 == 0 => return a,
-            (
-                Func::Abs,
-                Node::Call(Func::Abs | Func::Sqrt | Func::Exp | Func::Cosh, _),
-            )
+            (Func::Abs, Node::Call(Func::Abs | Func::Sqrt | Func::Exp | Func::Cosh, _))
             | (Func::Sign, Node::Call(Func::Sign, _)) => return a,
             (
                 Func::Sin | Func::Tan | Func::Asin | Func::Atan | Func::Sinh | Func::Tanh,

@@ -1,0 +1,167 @@
+//! The audit printers, the operation count, and the shape of emitted tokens.
+
+use costate_codegen::pretty::pretty;
+use costate_codegen::print::latex_name;
+use costate_codegen::{ExprId, Graph, Node, Op2, OpCount, Program, Sym, SymKind};
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+/// `n = sqrt(x^2 + y)` used three times: `[n, x / n, -(y n)]`.
+fn small() -> (Graph, Vec<ExprId>) {
+    let mut g = Graph::new();
+    let x = g.symbol("x", SymKind::State);
+    let y = g.symbol("y", SymKind::Costate);
+    let x2 = g.powi(x, 2);
+    let s = g.add(x2, y);
+    let n = g.sqrt(s);
+    let q = g.div(x, n);
+    let m = g.mul(n, y);
+    let m = g.neg(m);
+    (g, vec![n, q, m])
+}
+
+fn names() -> Vec<String> {
+    ["n", "q", "m"].map(String::from).to_vec()
+}
+
+#[test]
+fn text_lists_temporaries_before_use_one_equation_per_line() {
+    let (g, out) = small();
+    let p = Program::new(&g, &out);
+    assert_eq!(p.len_temps(), 1);
+    assert_eq!(
+        p.to_text(&names()),
+        "t0 = sqrt(y + x^2)\nn = t0\nq = x/t0\nm = -(y*t0)\n"
+    );
+    // missing names fall back to out[i]
+    assert!(p.to_text(&[]).ends_with("out[2] = -(y*t0)\n"));
+}
+
+#[test]
+fn latex_is_an_aligned_block_one_equation_per_line() {
+    let (g, out) = small();
+    let p = Program::new(&g, &out);
+    assert_eq!(
+        p.to_latex(&names()),
+        "\\begin{aligned}\n\
+         t_{0} &= \\sqrt{y + {x}^{2}} \\\\\n\
+         n &= t_{0} \\\\\n\
+         q &= \\frac{x}{t_{0}} \\\\\n\
+         m &= -y \\cdot t_{0} \\\\\n\
+         \\end{aligned}\n"
+    );
+}
+
+#[test]
+fn latex_names_follow_the_papers_symbols() {
+    assert_eq!(latex_name("lambda[0]"), "\\lambda_{0}");
+    assert_eq!(latex_name("omega_max"), "\\omega_{\\mathrm{max}}");
+    assert_eq!(latex_name("gm"), "\\mathrm{gm}");
+    assert_eq!(latex_name("r"), "r");
+    assert_eq!(latex_name("lam_r"), "\\mathrm{lam}_{\\mathrm{r}}");
+}
+
+#[test]
+fn text_parenthesizes_by_precedence_only_where_needed() {
+    let mut g = Graph::new();
+    let [a, b, c] = ["a", "b", "c"].map(|n| g.symbol(n, SymKind::Param));
+    let raw = |g: &mut Graph, op, x, y| g.raw(Node::Bin(op, x, y));
+    let bc = raw(&mut g, Op2::Sub, b, c);
+    let e1 = raw(&mut g, Op2::Sub, a, bc); // a - (b - c)
+    let ab = raw(&mut g, Op2::Sub, a, b);
+    let e2 = raw(&mut g, Op2::Sub, ab, c); // a - b - c
+    let m = raw(&mut g, Op2::Mul, b, c);
+    let e3 = raw(&mut g, Op2::Div, a, m); // a / (b c)
+    let s = raw(&mut g, Op2::Add, a, b);
+    let e4 = g.raw(Node::Powi(s, -2)); // (a + b)^(-2)
+    let n = g.raw(Node::Neg(a));
+    let e5 = g.raw(Node::Powi(n, 2)); // (-a)^2
+    let p = Program::new(&g, &[e1, e2, e3, e4, e5]);
+    assert_eq!(
+        p.to_text(&[]),
+        "out[0] = a - (b - c)\nout[1] = a - b - c\nout[2] = a/(b*c)\nout[3] = (a + b)^(-2)\nout[4] = (-a)^2\n"
+    );
+}
+
+#[test]
+fn operation_counts() {
+    let (g, out) = small();
+    let c = Program::new(&g, &out).op_count();
+    assert_eq!(
+        c,
+        OpCount {
+            add: 1,
+            mul: 2,
+            div: 1,
+            neg: 1,
+            calls: 1
+        }
+    );
+    assert_eq!(
+        c.to_string(),
+        "1 add, 2 mul, 1 div, 1 neg, 1 calls (6 total)"
+    );
+    // x^-5 = 1 / (x^4 x): two squarings, one multiplication, one division
+    let mut g = Graph::new();
+    let x = g.symbol("x", SymKind::State);
+    let e = g.powi(x, -5);
+    let c = Program::new(&g, &[e]).op_count();
+    assert_eq!((c.mul, c.div), (3, 1));
+}
+
+fn read(s: Sym) -> TokenStream {
+    let i = Literal::usize_unsuffixed(s.index());
+    quote!(y[#i])
+}
+
+fn write(i: usize) -> TokenStream {
+    let i = Literal::usize_unsuffixed(i);
+    quote!(out[#i])
+}
+
+#[test]
+fn f64_emission_is_let_bindings_then_assignments() {
+    let (g, out) = small();
+    let p = Program::new(&g, &out);
+    assert_eq!(
+        pretty(&p.emit_f64(&read, &write), 0),
+        "let t0 = (y[1] + y[0].powi(2)).sqrt();\n\
+         out[0] = t0;\n\
+         out[1] = y[0] / t0;\n\
+         out[2] = -(y[1] * t0);\n"
+    );
+}
+
+#[test]
+fn dual_emission_uses_f64_operands_and_from_for_constants() {
+    let mut g = Graph::new();
+    let x = g.symbol("x", SymKind::State);
+    let two = g.constant(2.0);
+    let one = g.constant(1.0);
+    let e1 = g.mul(two, x);
+    let e2 = g.sub(one, x);
+    let e3 = g.sign(x);
+    let d = quote!(D);
+    let p = Program::new(&g, &[e1, e2, e3, one]);
+    assert_eq!(
+        pretty(&p.emit_dual(&read, &write, &d), 0),
+        "out[0] = y[0] * 2f64;\n\
+         out[1] = D::from(1f64) - y[0];\n\
+         out[2] = D::from(y[0].re().signum());\n\
+         out[3] = D::from(1f64);\n"
+    );
+    // a scalar given as a path is wrapped in angle brackets
+    let path = quote!(num_dual::Dual64);
+    let s = p.emit_dual(&read, &write, &path).to_string();
+    assert!(s.contains("< num_dual :: Dual64 > :: from"), "{s}");
+}
+
+#[test]
+fn reads_that_are_not_simple_places_are_parenthesized() {
+    let mut g = Graph::new();
+    let x = g.symbol("x", SymKind::State);
+    let e = g.sqrt(x);
+    let p = Program::new(&g, &[e]);
+    let body = p.emit_f64(&|_| quote!(*px), &write);
+    assert_eq!(pretty(&body, 0), "out[0] = (*px).sqrt();\n");
+}
