@@ -11,6 +11,7 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::cartesian::launch_singular_planar::LaunchSingularPlanar,
         &crate::cartesian::launch_regular_planar::LaunchRegularPlanar,
         &crate::cartesian::launch_regular_free::LaunchRegularFree,
+        &crate::cartesian::launch_singular_free::LaunchSingularFree,
         &crate::cartesian::space_tug::SpaceTug,
     ]
 }

@@ -2,5 +2,6 @@
 
 pub mod launch_regular_free;
 pub mod launch_regular_planar;
+pub mod launch_singular_free;
 pub mod launch_singular_planar;
 pub mod space_tug;

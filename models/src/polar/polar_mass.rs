@@ -45,3 +45,47 @@ hamiltonian! {
     switching throttle = p/m - lam_m;
     sample r in 0.8..1.6, m in 0.5..1.0, lam_u in -1.0..1.0, theta in -3.0..3.0;
 }
+
+#[cfg(test)]
+mod tests {
+    //! The generated right-hand side against the equations written out by hand
+    //! from the contract (DESIGN.md) and the costate equations derived on paper.
+    use super::PolarMass;
+    use costate_runtime::Model;
+
+    #[test]
+    fn rhs_matches_the_hand_derived_equations() {
+        let (r, theta, u, v, m) = (1.3, 0.4, 0.2, 0.9, 0.8);
+        let (lr, lt, lu, lv, lm) = (0.7, -0.3, 0.5, 1.1, 0.6);
+        let (gm, thrust, mdot) = (1.0, 0.1405, 0.0749);
+        let y = [r, theta, u, v, m, lr, lt, lu, lv, lm];
+        let mut dy = [0.0; 10];
+        PolarMass.rhs(0.0, &y, &[gm, thrust, mdot], &mut dy);
+        let p = (lu * lu + lv * lv).sqrt();
+        let (s, c) = (lu / p, lv / p);
+        let expected = [
+            u,
+            v / r,
+            v * v / r - gm / (r * r) + thrust / m * s,
+            -u * v / r + thrust / m * c,
+            -mdot,
+            -(-lt * v / (r * r)
+                + lu * (-v * v / (r * r) + 2.0 * gm / (r * r * r))
+                + lv * u * v / (r * r)),
+            0.0,
+            -lr + lv * v / r,
+            -(lt / r + 2.0 * lu * v / r - lv * u / r),
+            thrust * p / (m * m),
+        ];
+        for (i, (a, b)) in dy.iter().zip(expected).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-14 * (1.0 + b.abs()),
+                "{}: {a} vs {b}",
+                PolarMass.order()[i]
+            );
+        }
+        let mut ctl = [0.0; 2];
+        PolarMass.control_values(0.0, &y, &[gm, thrust, mdot], &mut ctl);
+        assert_eq!(ctl, [s, c]);
+    }
+}
