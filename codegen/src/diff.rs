@@ -209,11 +209,16 @@ impl Graph {
             Op2::Min | Op2::Max => {
                 let (first, second) = if op == Op2::Min { (b, a) } else { (a, b) };
                 // H(first - second) selects `a`, H(second - first) selects `b`.
-                let ha = self.step(first, second);
-                let hb = self.step(second, first);
-                let x = self.mul(ha, da);
-                let y = self.mul(hb, db);
-                self.add(x, y)
+                let mut terms = Vec::with_capacity(2);
+                if da != zero {
+                    let h = self.step(first, second);
+                    terms.push(self.mul(h, da));
+                }
+                if db != zero {
+                    let h = self.step(second, first);
+                    terms.push(self.mul(h, db));
+                }
+                self.sum(&terms)
             }
         }
     }

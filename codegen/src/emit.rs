@@ -7,7 +7,8 @@
 //!   except as an operand of `+ - * /` with a `D` on the left, where the `f64`
 //!   itself is used (`x * 2.0f64`: cheaper, and exact since `+` and `*` commute
 //!   in IEEE arithmetic). `powf` with a non-constant exponent is `powd`,
-//!   `min`/`max` compare real parts, `sign(x)` is `D::from(x.re().signum())`.
+//!   `min`/`max` compare real parts, `sign(x)` is `D::from(x.re().signum())`,
+//!   and `atan2` is regular at `x = 0` (num-dual's own is not, see below).
 //!
 //! The temporaries are named `t0, t1, ...` with [`Span::mixed_site`] hygiene,
 //! so inside a macro expansion they cannot capture or shadow the caller's names.
@@ -174,6 +175,28 @@ impl Style for Rust<'_> {
                         quote!(#a.powf(#b))
                     }
                 };
+                Piece::new(out, Prec::Atom)
+            }
+            Op2::Atan2 if dual => {
+                // num-dual's atan2 differentiates atan(y/x), NaN at x = 0; this
+                // uses whichever of atan(y/x), -atan(x/y) is regular and adds the
+                // constant that makes the real part atan2's (derivatives of every
+                // order are those of atan2, since the two differ by a constant).
+                let (y, x, base) = (
+                    Ident::new("num", Span::mixed_site()),
+                    Ident::new("den", Span::mixed_site()),
+                    Ident::new("base", Span::mixed_site()),
+                );
+                let (a, b) = (a.out, b.out);
+                let out = quote!({
+                    let (#y, #x) = (#a, #b);
+                    let #base = if #x.re().abs() >= #y.re().abs() {
+                        (#y / #x).atan()
+                    } else {
+                        -(#x / #y).atan()
+                    };
+                    #base + (#y.re().atan2(#x.re()) - #base.re())
+                });
                 Piece::new(out, Prec::Atom)
             }
             Op2::Atan2 => {

@@ -22,7 +22,29 @@
 //! Modules, one idea each: [`ir`] (the hash-consed arena), [`ops`] and
 //! [`vector`] (constructors), [`simplify`] (the rewrite rules and their domain
 //! argument), [`diff`], [`subst`], [`eval`], [`cse`] ([`Program`]), [`emit`],
-//! [`print`], [`count`].
+//! [`pretty`] (source layout of emitted tokens), [`print`], [`count`].
+//!
+//! # Notes for users of the phase-1 contract (`notes/codegen_api.md`)
+//!
+//! Every name of the contract exists with the contract's signature. Additions:
+//! [`OpCount`] also has a `neg` field and `total()`; `Graph::{bin, call, sum,
+//! raw, node, as_const, simplify, substitute_all, eval_all, reachable,
+//! dag_size, tree_size, symbols}`; `Program::{len_outputs, len_ops, len_nodes,
+//! symbols, eval}`; [`Node`], [`Func`] and [`Op2`] are public so that a graph
+//! can be inspected. Declaring a symbol name twice returns the first symbol.
+//! [`Program::emit_dual`] does not call num-dual's `atan2` (whose derivative
+//! goes through `atan(y/x)`, NaN at `x = 0`) but an equivalent that is regular
+//! wherever `atan2` is differentiable.
+//!
+//! # How emitted code is tested
+//!
+//! A crate cannot be its own build-dependency, so the emitted functions that
+//! the tests and the benchmark compile are checked-in generated files
+//! (`benches/generated/`, `tests/generated/`); `tests/generate.rs` fails when
+//! they differ from what the current emitter writes, and
+//! `COSTATE_BLESS=1 cargo test -p costate-codegen --test generate` rewrites
+//! them. `tests/emitted.rs` compares them, compiled, with the interpreter (bit
+//! for bit) and with num-dual.
 
 pub mod count;
 pub mod cse;

@@ -90,7 +90,12 @@ fn launch_emitted_jacobian_equals_num_dual_jacobian_of_emitted_dual_rhs() {
 fn all_ops_emitted_f64_and_dual_equal_the_interpreter_and_its_derivatives() {
     let a = all_ops_graph();
     let mut g = a.g;
-    for y in [[0.7, -1.3, 0.4], [1.9, 0.25, -2.2], [0.05, 3.0, 1.0]] {
+    for y in [
+        [0.7, -1.3, 0.4],
+        [1.9, 0.25, -2.2],
+        [0.05, 3.0, 1.0],
+        [0.5, -0.8, 1.5],
+    ] {
         let env = |s: Sym| y[s.index()];
         let mut out = [0.0; all_ops::N];
         all_ops::eval(&y, &mut out);

@@ -2,10 +2,10 @@
 // `COSTATE_BLESS=1 cargo test -p costate-codegen --test generate` rewrites this file.
 // Every node kind of codegen, see all_ops_graph() in codegen/tests/support/sources.rs.
 
-pub const N: usize = 109;
+pub const N: usize = 110;
 
 /// All outputs in `f64`.
-pub fn eval(y: &[f64; 3], out: &mut [f64; 109]) {
+pub fn eval(y: &[f64; 3], out: &mut [f64; 110]) {
     let t0 = y[0] / 3f64;
     let t1 = y[1] + y[2];
     let t2 = t1 + y[0];
@@ -129,13 +129,14 @@ pub fn eval(y: &[f64; 3], out: &mut [f64; 109]) {
     out[103] = (-t4).powi(2);
     out[104] = -y[0].powi(2);
     out[105] = t14.sqrt();
-    out[106] = t16;
-    out[107] = t15 + t16;
-    out[108] = t16.sqrt();
+    out[106] = y[1].atan2(y[0] - 0.5f64);
+    out[107] = t16;
+    out[108] = t15 + t16;
+    out[109] = t16.sqrt();
 }
 
 /// All outputs for dual numbers.
-pub fn eval_dual<D: num_dual::DualNum<Primitive = f64> + Copy>(y: &[D; 3], out: &mut [D; 109]) {
+pub fn eval_dual<D: num_dual::DualNum<Primitive = f64> + Copy>(y: &[D; 3], out: &mut [D; 110]) {
     let t0 = y[0] / 3f64;
     let t1 = y[1] + y[2];
     let t2 = t1 + y[0];
@@ -197,12 +198,60 @@ pub fn eval_dual<D: num_dual::DualNum<Primitive = f64> + Copy>(y: &[D; 3], out: 
     out[41] = D::from(-2f64).powd(y[0]);
     out[42] = t1.powd(y[0]);
     out[43] = y[0].powd(t1);
-    out[44] = y[0].atan2(y[1]);
-    out[45] = D::from(2.5f64).atan2(y[0]);
-    out[46] = y[0].atan2(D::from(-2f64));
-    out[47] = D::from(-2f64).atan2(y[0]);
-    out[48] = t1.atan2(y[0]);
-    out[49] = y[0].atan2(t1);
+    out[44] = {
+        let (num, den) = (y[0], y[1]);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[45] = {
+        let (num, den) = (D::from(2.5f64), y[0]);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[46] = {
+        let (num, den) = (y[0], D::from(-2f64));
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[47] = {
+        let (num, den) = (D::from(-2f64), y[0]);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[48] = {
+        let (num, den) = (t1, y[0]);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[49] = {
+        let (num, den) = (y[0], t1);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
     out[50] = {
         let (first, second) = (y[0], y[1]);
         if second.re() < first.re() {
@@ -343,7 +392,16 @@ pub fn eval_dual<D: num_dual::DualNum<Primitive = f64> + Copy>(y: &[D; 3], out: 
     out[103] = (-t4).powi(2);
     out[104] = -y[0].powi(2);
     out[105] = t14.sqrt();
-    out[106] = t16;
-    out[107] = t15 + t16;
-    out[108] = t16.sqrt();
+    out[106] = {
+        let (num, den) = (y[1], y[0] - 0.5f64);
+        let base = if den.re().abs() >= num.re().abs() {
+            (num / den).atan()
+        } else {
+            -(den / num).atan()
+        };
+        base + (num.re().atan2(den.re()) - base.re())
+    };
+    out[107] = t16;
+    out[108] = t15 + t16;
+    out[109] = t16.sqrt();
 }

@@ -151,6 +151,10 @@ pub fn all_ops_graph() -> AllOps {
     outputs.push(g.raw(Node::Neg(p2)));
     let q = g.raw(Node::Bin(Op2::Div, b, cc));
     outputs.push(g.raw(Node::Call(Func::Sqrt, q)));
+    // atan2 with the second operand exactly 0 at the test point x = 0.5 (see emitted.rs)
+    let half = g.constant(0.5);
+    let zero_at_half = g.sub(x, half);
+    outputs.push(g.atan2(u, zero_at_half));
     // a shared subexpression, used by three outputs
     let sh = g.sin(p);
     let sh2 = g.mul(sh, x);
