@@ -37,6 +37,17 @@ fn converges_from_the_generic_guess_to_the_published_radius() {
     assert!((outcome.figure("m_tf").unwrap() - (1.0 - 0.0749 * 3.32)).abs() < 1e-10);
     let table = table.unwrap();
     assert_eq!(table.rows[0][0], 0.0);
+    // Bryson and Ho's steering: the thrust starts outward of the horizontal,
+    // turns continuously through the radial and the backward directions, and
+    // ends pointing inward and forward (between 270 and 360 degrees).
+    let phi = table.column("thrust_angle_deg").unwrap();
+    assert!(phi[0] > 0.0 && phi[0] < 90.0, "{}", phi[0]);
+    let last = *phi.last().unwrap();
+    assert!(last > 270.0 && last < 360.0, "{last}");
+    assert!(
+        phi.windows(2).all(|w| w[1] > w[0] - 1e-9),
+        "the angle only increases"
+    );
     assert!((table.rows.last().unwrap()[0] - 3.32).abs() < 1e-12);
     assert!(outcome.report.contains("converged"));
 }

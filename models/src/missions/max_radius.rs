@@ -388,8 +388,9 @@ impl MaxRadius {
         Ok((outcome, system, report.x))
     }
 
-    /// The trajectory at `z`: time, states, costates, thrust angle (degrees) and `H`,
-    /// `per_step` points per integration step.
+    /// The trajectory at `z`: time, states, costates, thrust angle (degrees from
+    /// the local horizontal, positive outward, unwrapped) and `H`, `per_step`
+    /// points per integration step.
     pub fn table(
         &self,
         system: &ShootingSystem<'_>,
@@ -408,6 +409,10 @@ impl MaxRadius {
         columns.extend(Y_NAMES.iter().map(|s| s.to_string()));
         columns.push("thrust_angle_deg".into());
         columns.push("hamiltonian".into());
+        // The angle is unwrapped (kept continuous): the optimal thrust turns
+        // through more than 180 degrees, from outward through backward to
+        // inward, as in Bryson and Ho's plot.
+        let mut previous: Option<f64> = None;
         let rows = rec
             .samples
             .iter()
@@ -415,7 +420,12 @@ impl MaxRadius {
                 let mut row = vec![s.t];
                 row.extend(slots.y.iter().map(|&i| s.y[i]));
                 let (lu, lv) = (s.y[slots.y[7]], s.y[slots.y[8]]);
-                row.push(lu.atan2(lv).to_degrees());
+                let mut phi = lu.atan2(lv).to_degrees();
+                if let Some(prev) = previous {
+                    phi += 360.0 * ((prev - phi) / 360.0).round();
+                }
+                previous = Some(phi);
+                row.push(phi);
                 row.push(model.hamiltonian(s.t, &s.y, params));
                 row
             })
