@@ -165,3 +165,21 @@ fn reads_that_are_not_simple_places_are_parenthesized() {
     let body = p.emit_f64(&|_| quote!(*px), &write);
     assert_eq!(pretty(&body, 0), "out[0] = (*px).sqrt();\n");
 }
+
+#[test]
+fn pretty_layout_parses_back_to_the_same_tokens() {
+    let mut g = Graph::new();
+    let [a, b] = ["a", "b"].map(|n| g.symbol(n, SymKind::State));
+    let m = g.min(a, b);
+    let t = g.atan2(a, b);
+    let n = g.neg(m);
+    let e = g.powf(t, n);
+    let p = Program::new(&g, &[e, m]);
+    let d = quote!(D);
+    for ts in [p.emit_f64(&read, &write), p.emit_dual(&read, &write, &d)] {
+        let text = pretty(&ts, 2);
+        assert!(text.lines().all(|l| l.starts_with("        ")), "{text}");
+        let back: TokenStream = text.parse().unwrap();
+        assert_eq!(back.to_string(), ts.to_string());
+    }
+}
