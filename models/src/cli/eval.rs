@@ -204,16 +204,6 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
     let states = model.states();
     let state_slots: Vec<Slot> = slots(states.iter().map(|s| (s.name, s.shape)), 0);
     let costate_slots: Vec<Slot> = slots(states.iter().map(|s| (s.costate, s.shape)), n);
-    fill(model, point, "state", &state_slots, &costate_slots, &mut y)?;
-    fill(
-        model,
-        point,
-        "costate",
-        &costate_slots,
-        &state_slots,
-        &mut y,
-    )?;
-
     let mut p = vec![0.0; model.n_params()];
     let param_slots: Vec<Slot> = model
         .parameters()
@@ -226,7 +216,14 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
                 .expect("a declared parameter has a slot"),
         })
         .collect();
-    fill(model, point, "params", &param_slots, &[], &mut p)?;
+    let sections = [
+        ("state", &state_slots),
+        ("costate", &costate_slots),
+        ("params", &param_slots),
+    ];
+    fill(model, point, "state", &sections, &mut y)?;
+    fill(model, point, "costate", &sections, &mut y)?;
+    fill(model, point, "params", &sections, &mut p)?;
 
     let dim = model.dim();
     let mut rhs = vec![0.0; dim];
@@ -291,16 +288,20 @@ fn slots(names: impl Iterator<Item = (&'static str, Shape)>, start: usize) -> Ve
 }
 
 /// Copy the values of section `section` (`state`, `costate` or `params`) into
-/// `out`, requiring exactly the names of `expected`. `elsewhere` are names that
-/// belong to another section, so that the error can say where they go.
+/// `out`, requiring exactly the names that `sections` lists for it. The other
+/// sections' names let the error say where a misplaced name belongs.
 fn fill(
     model: &dyn Model,
     point: &Map<String, Value>,
     section: &str,
-    expected: &[Slot],
-    elsewhere: &[Slot],
+    sections: &[(&str, &Vec<Slot>)],
     out: &mut [f64],
 ) -> Result<(), CliError> {
+    let expected: &[Slot] = sections
+        .iter()
+        .find(|(name, _)| *name == section)
+        .map(|(_, slots)| slots.as_slice())
+        .unwrap_or(&[]);
     let names = || {
         expected
             .iter()
@@ -328,15 +329,12 @@ fn fill(
     };
     for key in values.keys() {
         if !expected.iter().any(|s| s.name == key) {
-            let hint = if elsewhere.iter().any(|s| s.name == key) {
-                let other = if section == "state" {
-                    "costate"
-                } else {
-                    "state"
-                };
-                format!("; '{key}' is a {other} variable, put it under \"{other}\"")
-            } else {
-                String::new()
+            let home = sections
+                .iter()
+                .find(|(other, slots)| *other != section && slots.iter().any(|s| s.name == key));
+            let hint = match home {
+                Some((other, _)) => format!("; '{key}' belongs under \"{other}\""),
+                None => String::new(),
             };
             return Err(CliError::new(format!(
                 "{section}: unknown name '{key}' for model {} (expected {}){hint}",
@@ -573,6 +571,10 @@ mod tests {
             e.contains("unknown name 'lam_m'") && e.contains("under \"costate\""),
             "{e}"
         );
+
+        let mut p = good();
+        p["state"]["k"] = json!(1.0);
+        assert!(error(p).contains("'k' belongs under \"params\""));
 
         let mut p = good();
         p.as_object_mut().unwrap().remove("t");
