@@ -4,7 +4,7 @@
 //! reads and prints points through that description.
 
 use costate_models::registry;
-use costate_runtime::{Model, Shape};
+use costate_runtime::Shape;
 
 const V: Shape = Shape::Vector3;
 const S: Shape = Shape::Scalar;
