@@ -51,6 +51,7 @@
 
 mod arc;
 mod condition;
+mod crossing;
 mod error;
 mod junction;
 mod problem;

@@ -1,5 +1,6 @@
 //! A multi-arc problem and one shot through it.
 
+use super::crossing::{self, check_finite};
 use super::record::{Adapter, ArcObserver};
 use super::{propagate, Arc, ArcRun, Boundary, End, Junction, ShootingError, Trajectory};
 use crate::integrate::Options;
@@ -60,7 +61,6 @@ impl<'a> Problem<'a> {
     ) -> Result<Trajectory, ShootingError> {
         self.check(z)?;
         let k = if sensitivities { self.n_unknowns } else { 0 };
-        let kz = self.n_unknowns;
         let n0 = self.arcs[0].model.dim();
         let mut y = vec![0.0; n0];
         let mut dy_total = vec![0.0; n0 * k];
@@ -84,12 +84,7 @@ impl<'a> Problem<'a> {
             check_finite(&f_start, i, "right-hand side at the arc start")?;
             // Fixed-time sensitivity at the start: S+ = Dy+ - F+ dt.
             let mut y_run = y.clone();
-            let mut s_run = vec![0.0; n * k];
-            for r in 0..n {
-                for c in 0..k {
-                    s_run[r * k + c] = dy_total[r * k + c] - f_start[r] * dt[c];
-                }
-            }
+            let mut s_run = crossing::fixed_time(&dy_total, &f_start, &dt);
             let start = Boundary {
                 t,
                 y: y.clone(),
@@ -144,54 +139,8 @@ impl<'a> Problem<'a> {
             propagate::rhs_at(arc, t_end, &y_end, &mut p, &mut f_end);
             check_finite(&f_end, i, "right-hand side at the arc end")?;
 
-            // dt/dz of the end, then Dy = S + F- dt.
-            let mut dt_end = vec![0.0; k];
-            if k > 0 {
-                let s = &s_run;
-                match arc.end {
-                    End::At(_) => {}
-                    End::Unknown(j) => dt_end[j] = 1.0,
-                    End::Event { surface, .. } => {
-                        let mut grad = vec![0.0; n];
-                        let g_t = surface.gradient(arc.model, t_end, &y_end, &p, &mut grad);
-                        let g_dot = g_t + dot(&grad, &f_end);
-                        let scale = grad
-                            .iter()
-                            .zip(&f_end)
-                            .map(|(g, f)| (g * f).abs())
-                            .sum::<f64>()
-                            + g_t.abs();
-                        if !g_dot.is_finite() || g_dot.abs() <= 1e-12 * scale {
-                            return Err(ShootingError::TangentialEvent {
-                                arc: i,
-                                t: t_end,
-                                g_dot,
-                            });
-                        }
-                        for (c, d) in dt_end.iter_mut().enumerate() {
-                            let dg: f64 = (0..n).map(|r| grad[r] * s[r * k + c]).sum();
-                            *d = -dg / g_dot;
-                        }
-                        // An unknown parameter moves the surface itself. Model
-                        // functions have no parameter gradient, so difference it.
-                        for &(slot, j) in &arc.param_unknowns {
-                            let h = 1e-6 * p[slot].abs().max(1.0);
-                            let mut q = p.clone();
-                            q[slot] = p[slot] + h;
-                            let gp = surface.value(arc.model, t_end, &y_end, &q);
-                            q[slot] = p[slot] - h;
-                            let gm = surface.value(arc.model, t_end, &y_end, &q);
-                            dt_end[j] -= (gp - gm) / (2.0 * h) / g_dot;
-                        }
-                    }
-                }
-            }
-            let mut dy_end = vec![0.0; n * k];
-            for r in 0..n {
-                for c in 0..k {
-                    dy_end[r * k + c] = s_run[r * k + c] + f_end[r] * dt_end[c];
-                }
-            }
+            let dt_end = crossing::end_time(arc, i, t_end, &y_end, &p, &f_end, &s_run, k)?;
+            let dy_end = crossing::total(&s_run, &f_end, &dt_end);
             runs.push(ArcRun {
                 start,
                 end: Boundary {
@@ -205,34 +154,22 @@ impl<'a> Problem<'a> {
                 evaluations: out.stats.evaluations,
             });
 
-            // Junction to the next arc: Dy+ = J_y Dy- + J_t dt + J_z.
-            if let Some(junction) = self.junctions.get(i).filter(|_| i + 1 < self.arcs.len()) {
-                let m = junction.output_dim(n);
-                let mut y_next = vec![0.0; m];
-                junction.apply(t_end, &y_end, z, &mut y_next);
-                check_finite(&y_next, i, "junction value")?;
-                let mut dy_next = vec![0.0; m * k];
-                if k > 0 {
-                    let mut jy = vec![0.0; m * n];
-                    let mut jt = vec![0.0; m];
-                    let mut jz = vec![0.0; m * kz];
-                    junction.jacobian(t_end, &y_end, z, &mut jy, &mut jt, &mut jz);
-                    for r in 0..m {
-                        for c in 0..k {
-                            let mut v = jt[r] * dt_end[c] + jz[r * kz + c];
-                            for q in 0..n {
-                                v += jy[r * n + q] * dy_end[q * k + c];
-                            }
-                            dy_next[r * k + c] = v;
-                        }
-                    }
-                    check_finite(&dy_next, i, "junction Jacobian")?;
+            match self.junctions.get(i).filter(|_| i + 1 < self.arcs.len()) {
+                Some(junction) => {
+                    (y, dy_total) = crossing::through_junction(
+                        junction.as_ref(),
+                        i,
+                        t_end,
+                        &y_end,
+                        z,
+                        &dt_end,
+                        &dy_end,
+                    )?;
                 }
-                y = y_next;
-                dy_total = dy_next;
-            } else {
-                y = y_end;
-                dy_total = dy_end;
+                None => {
+                    y = y_end;
+                    dy_total = dy_end;
+                }
             }
             t = t_end;
             dt = dt_end;
@@ -295,17 +232,5 @@ impl<'a> Problem<'a> {
             }
         }
         Ok(())
-    }
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-fn check_finite(v: &[f64], arc: usize, what: &'static str) -> Result<(), ShootingError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(ShootingError::NonFinite { arc, what })
     }
 }
