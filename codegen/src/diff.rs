@@ -71,8 +71,14 @@ impl Graph {
                 if da == zero {
                     return zero;
                 }
-                let p = self.powi(a, k - 1);
-                let c = self.constant(k as f64);
+                let p = match k.checked_sub(1) {
+                    Some(m) => self.powi(a, m),
+                    None => {
+                        let m = self.constant(f64::from(k) - 1.0);
+                        self.powf(a, m)
+                    }
+                };
+                let c = self.constant(f64::from(k));
                 let cp = self.mul(c, p);
                 self.mul(cp, da)
             }

@@ -11,10 +11,17 @@ mod launch {
 mod all_ops {
     include!("generated/all_ops.rs");
 }
+// Half of these expressions are deliberately unsimplified (`x / x`), and
+// folded constants may happen to be near `ln 2` or `pi`.
+#[allow(clippy::eq_op, clippy::approx_constant, clippy::identity_op)]
+mod random {
+    include!("generated/random.rs");
+}
 
 use costate_codegen::Sym;
 use num_dual::Dual64;
-use sources::{all_ops_graph, launch_model};
+use proptest::prelude::*;
+use sources::{all_ops_graph, launch_model, random_graph};
 
 /// `|a - b| <= tol * max(|a|, |b|, 1)`, NaN equal to NaN.
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -135,4 +142,29 @@ fn all_ops_emitted_f64_and_dual_equal_the_interpreter_and_its_derivatives() {
             }
         }
     }
+}
+
+/// The random expressions' compiled code agrees bit for bit with the interpreter
+/// at 1,000 random points (NaN where the interpreter gives NaN).
+#[test]
+fn random_expressions_compiled_equal_the_interpreter_at_random_points() {
+    let a = random_graph();
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 1000,
+        ..ProptestConfig::default()
+    });
+    runner
+        .run(&prop::array::uniform3(-3.0..3.0f64), |y| {
+            let mut out = [0.0; random::N];
+            random::eval(&y, &mut out);
+            let want = a.g.eval_all(&a.outputs, &|s: Sym| y[s.index()]);
+            for (i, (&got, &w)) in out.iter().zip(&want).enumerate() {
+                prop_assert!(
+                    got.to_bits() == w.to_bits() || (got.is_nan() && w.is_nan()),
+                    "output {i} at {y:?}: {got} vs {w}"
+                );
+            }
+            Ok(())
+        })
+        .unwrap();
 }

@@ -2,9 +2,9 @@
 //!
 //! A crate cannot run its own emitter at build time (it cannot be its own
 //! build-dependency), so the emitted functions that the tests and the benchmark
-//! compile are checked-in files: `benches/generated/launch_singular_free.rs`
-//! and `tests/generated/all_ops.rs`. This test regenerates both from the
-//! current emitter and fails if a file differs;
+//! compile are checked-in files: `benches/generated/launch_singular_free.rs`,
+//! `tests/generated/all_ops.rs` and `tests/generated/random.rs`. This test
+//! regenerates them from the current emitter and fails if a file differs;
 //! `COSTATE_BLESS=1 cargo test -p costate-codegen --test generate` rewrites
 //! them. It is a separate test target from `emitted.rs` so that it builds even
 //! when the checked-in files are stale or broken.
@@ -22,6 +22,7 @@ fn generated_files_are_current() {
             sources::launch_source(),
         ),
         ("tests/generated/all_ops.rs", sources::all_ops_source()),
+        ("tests/generated/random.rs", sources::random_source()),
     ] {
         let file = format!("{root}/{path}");
         if bless {

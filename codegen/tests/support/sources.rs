@@ -184,3 +184,107 @@ pub fn all_ops_source() -> String {
             prog.emit_dual(&read, &out, &d),
         )
 }
+
+/// SplitMix64: a fixed, dependency-free stream so the generated file is reproducible.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+const OPS: [Op2; 8] = [
+    Op2::Add,
+    Op2::Sub,
+    Op2::Mul,
+    Op2::Div,
+    Op2::Powf,
+    Op2::Atan2,
+    Op2::Min,
+    Op2::Max,
+];
+
+/// A random expression of depth <= `depth` over `x`, built raw or simplified.
+fn random_tree(
+    g: &mut Graph,
+    rng: &mut SplitMix,
+    x: &[ExprId; 3],
+    depth: u32,
+    raw: bool,
+) -> ExprId {
+    let pick = if depth == 0 {
+        rng.below(2)
+    } else {
+        rng.below(8)
+    };
+    let node = match pick {
+        0 => return x[rng.below(3)],
+        1 => Node::Const([0.0, 1.0, -1.0, 2.0, 0.5, -2.5, 3.0][rng.below(7)]),
+        2 => Node::Neg(random_tree(g, rng, x, depth - 1, raw)),
+        3 => Node::Powi(
+            random_tree(g, rng, x, depth - 1, raw),
+            rng.below(8) as i32 - 3,
+        ),
+        4 | 5 => Node::Call(
+            Func::ALL[rng.below(Func::ALL.len())],
+            random_tree(g, rng, x, depth - 1, raw),
+        ),
+        _ => {
+            let op = OPS[rng.below(OPS.len())];
+            let a = random_tree(g, rng, x, depth - 1, raw);
+            let b = random_tree(g, rng, x, depth - 1, raw);
+            Node::Bin(op, a, b)
+        }
+    };
+    if raw {
+        return g.raw(node);
+    }
+    match node {
+        Node::Const(c) => g.constant(c),
+        Node::Neg(a) => g.neg(a),
+        Node::Powi(a, n) => g.powi(a, n),
+        Node::Call(f, a) => g.call(f, a),
+        Node::Bin(op, a, b) => g.bin(op, a, b),
+        Node::Sym(_) => unreachable!(),
+    }
+}
+
+/// 40 random expressions (alternately unsimplified and simplified) and their
+/// gradients, in one program over `y = (x0, x1, x2)`.
+pub fn random_graph() -> AllOps {
+    let mut g = Graph::new();
+    let x = [0, 1, 2].map(|i| g.symbol(&format!("x{i}"), SymKind::State));
+    let y: Vec<Sym> = x.iter().map(|&e| g.sym_of(e).unwrap()).collect();
+    let mut rng = SplitMix(0x00c0_57a7_e000_0001);
+    let mut outputs = Vec::new();
+    for k in 0..40 {
+        let e = random_tree(&mut g, &mut rng, &x, 4, k % 2 == 0);
+        outputs.push(e);
+        let grad = g.gradient(e, &y);
+        outputs.extend(grad);
+    }
+    AllOps { g, y, outputs }
+}
+
+pub fn random_source() -> String {
+    let a = random_graph();
+    let prog = Program::new(&a.g, &a.outputs);
+    let read = reader(&a.y, &[]);
+    let n = a.outputs.len();
+    HEADER.to_owned()
+        + "// Random expressions and their gradients, see random_graph() in codegen/tests/support/sources.rs.\n"
+        + &format!("\npub const N: usize = {n};\n")
+        + &function(
+            "All outputs in `f64`.",
+            &format!("eval(y: &[f64; 3], out: &mut [f64; {n}])"),
+            prog.emit_f64(&read, &out),
+        )
+}
