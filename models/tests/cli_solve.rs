@@ -120,3 +120,19 @@ fn a_run_that_does_not_converge_prints_the_object_and_exits_nonzero() {
     assert!(j["error"].as_str().unwrap().contains("singular"), "{j}");
     assert!(stderr(&o).contains("did not converge"));
 }
+
+#[test]
+fn differenced_partials_reach_the_same_solution() {
+    let a = costate(&["solve", "max-radius", "--json"]);
+    let b = costate(&["solve", "max-radius", "--json", "--partials", "differences"]);
+    assert_eq!(b.status.code(), Some(0), "{}", stderr(&b));
+    let ja: serde_json::Value = serde_json::from_str(&stdout(&a)).unwrap();
+    let jb: serde_json::Value = serde_json::from_str(&stdout(&b)).unwrap();
+    let (ra, rb) = (
+        ja["figures"]["r_tf"].as_f64().unwrap(),
+        jb["figures"]["r_tf"].as_f64().unwrap(),
+    );
+    assert!((ra - rb).abs() < 1e-9, "{ra} vs {rb}");
+    let bad = costate(&["solve", "max-radius", "--partials", "bogus"]);
+    assert_eq!(bad.status.code(), Some(2));
+}

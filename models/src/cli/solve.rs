@@ -1,4 +1,5 @@
-//! `costate solve MISSION [--json] [--set NAME=VALUE]... [--out DIR]`.
+//! `costate solve MISSION [--json] [--set NAME=VALUE]... [--out DIR]
+//! [--partials integrated|differences] [--list-parameters]`.
 //!
 //! Solves a mission's boundary-value problem by Newton-Raphson shooting and
 //! prints the iteration report, the unknowns, the figures and where the
@@ -10,6 +11,8 @@
 //! is not a finite number or is out of range) exits with status 2.
 
 use std::path::PathBuf;
+
+use costate_runtime::shooting::PartialsMode;
 
 use super::CliError;
 use crate::missions::{self, Mission};
@@ -30,6 +33,35 @@ pub struct Args {
     /// List the mission's parameters and their values, and exit.
     #[arg(long)]
     pub list_parameters: bool,
+    /// Newton Jacobian: `integrated` partials (variational equations, the
+    /// default) or central `differences` of whole trajectories (for comparison).
+    #[arg(long, value_enum, default_value_t = Partials::Integrated)]
+    pub partials: Partials,
+}
+
+/// How the Newton Jacobian is computed.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Partials {
+    Integrated,
+    Differences,
+}
+
+impl Partials {
+    fn mode(self) -> PartialsMode {
+        match self {
+            Partials::Integrated => PartialsMode::Integrated,
+            Partials::Differences => PartialsMode::CentralDifference {
+                relative_step: 1e-6,
+            },
+        }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Partials::Integrated => "integrated partials",
+            Partials::Differences => "central-difference partials (relative step 1e-6)",
+        }
+    }
 }
 
 /// Splits `NAME=VALUE` and parses the value as a finite number.
@@ -67,7 +99,8 @@ pub fn configure(name: &str, sets: &[String]) -> Result<Box<dyn Mission>, CliErr
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let mission = configure(&args.mission, &args.set)?;
+    let mut mission = configure(&args.mission, &args.set)?;
+    mission.set_partials(args.partials.mode());
     if args.list_parameters {
         for p in mission.parameters() {
             println!("{:<8} {:>12}  {}", p.name, p.value, p.doc);
@@ -89,8 +122,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         println!("{}", outcome.to_json());
     } else {
         println!(
-            "{}: Newton-Raphson with integrated partials\n",
-            outcome.mission
+            "{}: Newton-Raphson with {}\n",
+            outcome.mission,
+            args.partials.describe()
         );
         println!("{}\n", outcome.report);
         println!("unknowns:");

@@ -453,6 +453,10 @@ impl Mission for MaxRadius {
         self.settings.set(name, value)
     }
 
+    fn set_partials(&mut self, mode: PartialsMode) {
+        self.partials = mode;
+    }
+
     fn solve(&self) -> Result<(Outcome, Option<Table>), String> {
         let (mut outcome, system, z) = self.run()?;
         let table = self.table(&system, &z, 8).ok();

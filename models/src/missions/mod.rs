@@ -30,6 +30,8 @@ pub trait Mission {
     fn parameters(&self) -> Vec<Parameter>;
     /// Changes one parameter; an unknown name or an out-of-range value is an error.
     fn set(&mut self, name: &str, value: f64) -> Result<(), String>;
+    /// Chooses how the Newton Jacobian is computed (integrated partials by default).
+    fn set_partials(&mut self, mode: costate_runtime::shooting::PartialsMode);
     /// Solves the boundary-value problem. `Err` only for a setup that cannot be
     /// attempted (a missing model); a failed iteration is an unconverged outcome.
     fn solve(&self) -> Result<(Outcome, Option<Table>), String>;
