@@ -171,6 +171,15 @@ pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
                 shape,
             } => {
                 let Some(costate) = costate else {
+                    // Declared anyway, so that its uses do not add "cannot find" errors.
+                    declare(
+                        &mut names,
+                        &mut errors,
+                        name,
+                        Role::State,
+                        *shape,
+                        states.len(),
+                    );
                     errors.push(ModelError::new(
                         name.loc,
                         format!(
@@ -181,6 +190,14 @@ pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
                     continue;
                 };
                 if costate.text == name.text {
+                    declare(
+                        &mut names,
+                        &mut errors,
+                        name,
+                        Role::State,
+                        *shape,
+                        states.len(),
+                    );
                     errors.push(ModelError::new(
                         costate.loc,
                         format!(
@@ -466,7 +483,10 @@ fn duplicate(name: &Name, role: Role, prev: &Entity) -> ModelError {
 
 fn undeclared(name: &Name, names: &HashMap<String, Entity>) -> ModelError {
     let mut message = format!("cannot find `{}` in this model", name.text);
-    if let Some(s) = suggest(&name.text, names.keys().map(String::as_str)) {
+    // Sorted, so that ties resolve the same way on every build.
+    let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+    known.sort_unstable();
+    if let Some(s) = suggest(&name.text, known) {
         message.push_str(&format!("; did you mean `{s}`?"));
     } else {
         message.push_str(&format!(

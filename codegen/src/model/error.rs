@@ -42,10 +42,15 @@ pub(crate) fn suggest<'a>(
     word: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
+    // One- and two-letter names are one edit away from every other short name:
+    // a suggestion there is noise.
+    if word.chars().count() <= 2 {
+        return None;
+    }
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = edit_distance(word, c);
-        let limit = if word.len() <= 3 { 1 } else { 2 };
+        let limit = if word.len() <= 4 { 1 } else { 2 };
         if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
         }
@@ -78,5 +83,6 @@ mod tests {
         assert_eq!(suggest("lam_x", ["lam_r", "mu"]), Some("lam_r"));
         assert_eq!(suggest("thrsut", ["thrust", "gm"]), Some("thrust"));
         assert_eq!(suggest("zzz", ["thrust", "gm"]), None);
+        assert_eq!(suggest("w", ["x", "t"]), None);
     }
 }

@@ -1,0 +1,9 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Bad = "bad";
+    independent t;
+    state x -> lam_x;
+}
+
+fn main() {}

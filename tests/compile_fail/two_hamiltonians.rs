@@ -1,0 +1,11 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Bad = "bad";
+    independent t;
+    state x -> lam_x;
+    hamiltonian = lam_x;
+    hamiltonian = 2 * lam_x;
+}
+
+fn main() {}

@@ -1,0 +1,11 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Bad = "bad";
+    independent t;
+    parameter gm;
+    state x -> lam_x;
+    hamiltonian = lam_x * gm;
+}
+
+fn main() {}
