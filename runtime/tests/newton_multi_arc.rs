@@ -119,3 +119,24 @@ fn residual_jacobian_through_the_junction_matches_differences() {
         }
     }
 }
+
+#[test]
+fn an_event_never_reached_is_a_typed_newton_failure() {
+    use costate_runtime::newton::NewtonError;
+    use costate_runtime::shooting::ShootingError;
+    let mut s = system(targets(), PartialsMode::Integrated);
+    // Too short a window for the coast to reach apoapsis.
+    if let End::Event { t_max, .. } = &mut s.problem.arcs[1].end {
+        *t_max = 1.6;
+    }
+    let rep = newton::solve(&mut s, &TRUTH, &newton::Options::default());
+    assert!(!rep.converged());
+    match &rep.outcome {
+        Err(NewtonError::Evaluation {
+            iteration: 0,
+            source: ShootingError::EventNotReached { arc: 1, .. },
+        }) => {}
+        other => panic!("unexpected {other:?}"),
+    }
+    assert!(rep.to_string().contains("event never reached"), "{rep}");
+}
