@@ -11,6 +11,27 @@
 //! [`ShootingSystem`] turns a problem plus named boundary [`Condition`]s into a
 //! [`newton::System`](crate::newton::System).
 //!
+//! # Usage
+//!
+//! ```text
+//! // y0(z): writes the initial state and, when asked, dy0/dz (dim x k, row-major).
+//! let initial = Box::new(|z: &[f64], y: &mut [f64], d: Option<&mut [f64]>| { ... });
+//! let mut problem = Problem::single(0.0, initial,
+//!     Arc::new(&powered, p_powered, End::Unknown(4)), 5, Options::new(1e-12, 1e-12));
+//! problem.arcs.push(Arc::new(&coast, p_coast, End::Event {
+//!     surface: Surface::Function(k), direction: Direction::Falling, t_max: 40.0 }));
+//! problem.junctions.push(Box::new(Select { sources: drop_mass }));
+//! let traj = problem.shoot(&z, true)?;          // boundaries with dt/dz and Dy/dz
+//! let conditions = vec![Condition::slot_equals("u(tf)", Point::End(1), 2, 0.0), ...];
+//! let mut system = ShootingSystem::new(problem, unknowns, conditions);
+//! let report = newton::solve(&mut system, &guess, &newton::Options::default());
+//! ```
+//!
+//! Worked examples: `runtime/tests/arcs_sensitivities.rs` (every end and
+//! junction kind against central differences), `runtime/tests/newton_multi_arc.rs`
+//! (Newton through a junction and an event) and the `max-radius` mission in
+//! `costate-models`.
+//!
 //! # How sensitivities cross arc boundaries
 //!
 //! Inside an arc the fixed-time sensitivity `S = dy/dz` obeys the variational
