@@ -6,8 +6,9 @@
 //! "Away from singular points" is made precise by [`Point::dual`]: a case is
 //! rejected (`prop_assume!`) when some intermediate value is within a margin of
 //! a singularity or kink (a zero denominator, `sqrt`/`ln` near 0, `asin` near
-//! +-1, `tan` near a pole, `abs`/`sign` near 0, `min`/`max` near a tie) or is
-//! huge. Agreement is then required to `1e-12` relative to the largest
+//! +-1, `tan` near a pole, `abs`/`sign` near 0, `min`/`max` near a tie), is
+//! huge, or is the large argument of a function that amplifies its rounding
+//! (`exp`, `sin`, ...). Agreement is then required to `1e-12` relative to the largest
 //! magnitude met in the computation (the scale at which its rounding happens).
 
 use costate_codegen::{ExprId, Func, Graph, Node, Op2, Program, Sym, SymKind};
@@ -109,8 +110,10 @@ impl Point {
                 let ok = match f {
                     Func::Sqrt | Func::Ln => r > 1e-2,
                     Func::Asin | Func::Acos => r.abs() < 0.95,
-                    Func::Tan => r.cos().abs() > 0.05,
-                    Func::Exp | Func::Sinh | Func::Cosh => r.abs() < 20.0,
+                    Func::Tan => r.cos().abs() > 0.05 && r.abs() < 50.0,
+                    Func::Exp | Func::Sinh | Func::Cosh | Func::Tanh => r.abs() < 20.0,
+                    // rounding in a large argument is amplified by its size
+                    Func::Sin | Func::Cos => r.abs() < 50.0,
                     Func::Abs | Func::Sign => r.abs() > 1e-6,
                     _ => true,
                 };
@@ -179,7 +182,7 @@ impl Point {
             }
         };
         let m = v.re.abs().max(v.eps.abs());
-        if !m.is_finite() || m > 1e8 {
+        if !(v.re.is_finite() && v.eps.is_finite()) || m > 1e8 {
             return None;
         }
         self.scale = self.scale.max(m);

@@ -239,8 +239,14 @@ fn random_tree(
         ),
         _ => {
             let op = OPS[rng.below(OPS.len())];
-            let a = random_tree(g, rng, x, depth - 1, raw);
+            let mut a = random_tree(g, rng, x, depth - 1, raw);
             let b = random_tree(g, rng, x, depth - 1, raw);
+            // LLVM rewrites `pow(2^k, y)` with a constant base as `exp2(k y)`,
+            // which may differ from `powf` in the last bit; a base with a
+            // variable keeps the compiled code comparable bit for bit.
+            if op == Op2::Powf && g.free_symbols(a).is_empty() {
+                a = x[rng.below(3)];
+            }
             Node::Bin(op, a, b)
         }
     };
