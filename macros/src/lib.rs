@@ -15,8 +15,9 @@ use proc_macro2::TokenTree;
 ///
 /// # Example
 ///
-/// ```ignore
+/// ```
 /// use costate_macros::hamiltonian;
+/// use costate_runtime::Model;
 ///
 /// hamiltonian! {
 ///     /// Bryson-Ho maximum-radius transfer (Bryson & Ho, Applied Optimal Control, 2.5).
@@ -35,6 +36,9 @@ use proc_macro2::TokenTree;
 ///     switching throttle = p/m - lam_m;
 ///     sample r in 0.8..1.6, m in 0.5..1.0;
 /// }
+///
+/// assert_eq!(PolarMass.order()[7], "lam_u");
+/// assert_eq!(PolarMass.function_index("throttle"), Some(1));
 /// ```
 ///
 /// This defines `pub struct PolarMass;` implementing `costate_runtime::Model`

@@ -483,3 +483,101 @@ fn list(content: ParseStream) -> syn::Result<Vec<Expr>> {
     }
     Ok(items)
 }
+
+#[cfg(test)]
+mod tests {
+    //! Precedence and associativity of the expression grammar, read back
+    //! through the fully parenthesising printer of `Expr`.
+    use super::Parsed;
+    use costate_codegen::model::spec::Decl;
+
+    fn hamiltonian_of(expr: &str) -> String {
+        let src = format!("model M = \"m\"; independent t; state x -> l; hamiltonian = {expr};");
+        let parsed: Parsed = syn::parse_str(&src).unwrap();
+        parsed
+            .0
+            .decls
+            .iter()
+            .find_map(|d| match d {
+                Decl::Hamiltonian { value, .. } => Some(value.to_string()),
+                _ => None,
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn precedence_follows_the_papers() {
+        assert_eq!(hamiltonian_of("-x^2"), "-x^2");
+        assert_eq!(hamiltonian_of("(-x)^2"), "(-x)^2");
+        assert_eq!(hamiltonian_of("a - b - c"), "a - b - c");
+        assert_eq!(hamiltonian_of("a - (b - c)"), "a - (b - c)");
+        assert_eq!(hamiltonian_of("a / b * c"), "a / b * c");
+        assert_eq!(hamiltonian_of("a / (b * c)"), "a / (b * c)");
+        assert_eq!(hamiltonian_of("x^-3"), "x^(-3)");
+        assert_eq!(hamiltonian_of("2^3^2"), "2^3^2");
+        assert_eq!(hamiltonian_of("(2^3)^2"), "(2^3)^2");
+        assert_eq!(hamiltonian_of("a + b*c^2"), "a + b * c^2");
+        assert_eq!(hamiltonian_of("dot(u, v)[0]"), "dot(u, v)[0]");
+        assert_eq!(hamiltonian_of("[a, b, -c][2]"), "[a, b, -c][2]");
+        assert_eq!(hamiltonian_of("1e-3*x + 0.5"), "0.001 * x + 0.5");
+    }
+
+    #[test]
+    fn declarations_are_read_in_order() {
+        let src = "/// Doc.\nmodel M = \"m\"; independent phi; param a, n: vec3; input w; \
+                   state r: vec3 -> mu, m -> lam_m; let p = 1; control f: vec3 = unit(mu); \
+                   hamiltonian = dot(mu, f); boundary b = m; switching s = m - 1; sample m in 0.5..1.0, t in 0..2;";
+        let parsed: Parsed = syn::parse_str(src).unwrap();
+        let spec = parsed.0;
+        assert_eq!(spec.doc, vec![" Doc.".to_string()]);
+        assert_eq!(spec.name, "m");
+        let kinds: Vec<&str> = spec
+            .decls
+            .iter()
+            .map(|d| match d {
+                Decl::Independent { .. } => "independent",
+                Decl::Param { .. } => "param",
+                Decl::Input { .. } => "input",
+                Decl::State { .. } => "state",
+                Decl::Let { .. } => "let",
+                Decl::Control { .. } => "control",
+                Decl::Hamiltonian { .. } => "hamiltonian",
+                Decl::Function { .. } => "function",
+                Decl::Sample(_) => "sample",
+            })
+            .collect();
+        assert_eq!(
+            kinds,
+            [
+                "independent",
+                "param",
+                "param",
+                "input",
+                "state",
+                "state",
+                "let",
+                "control",
+                "hamiltonian",
+                "function",
+                "function",
+                "sample",
+                "sample"
+            ]
+        );
+    }
+
+    #[test]
+    fn syntax_errors_say_what_was_expected() {
+        let err = |src: &str| {
+            syn::parse_str::<Parsed>(src)
+                .err()
+                .map(|e| e.to_string())
+                .unwrap_or_default()
+        };
+        assert!(err("model M = \"m\"; state x -> ;").contains("costate of `x`"));
+        assert!(err("model M = \"m\"; hamiltonian = x +;").contains("expected an expression"));
+        assert!(err("model M = \"m\"; hamiltonian = r[i];").contains("literal 0, 1 or 2"));
+        assert!(err("modl M = \"m\";").contains("expected `model`"));
+        assert!(err("#[derive(Debug)] model M = \"m\";").contains("doc comments"));
+    }
+}
