@@ -29,7 +29,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 #[test]
-fn launch_emitted_rhs_and_jacobian_equal_the_interpreter() {
+fn launch_emitted_rhs_and_jacobian_equal_the_interpreter_bit_for_bit() {
     let m = launch_model::launch_singular_free();
     let points = [launch_model::Y0, {
         let mut y = launch_model::Y0;
@@ -55,11 +55,21 @@ fn launch_emitted_rhs_and_jacobian_equal_the_interpreter() {
         launch::jacobian(&y, &launch_model::P0, &mut jac);
         for (i, &e) in m.rhs.iter().enumerate() {
             let want = m.g.eval(e, &env);
-            assert!(close(rhs[i], want, 1e-14), "rhs[{i}]: {} vs {want}", rhs[i]);
+            assert_eq!(
+                rhs[i].to_bits(),
+                want.to_bits(),
+                "rhs[{i}]: {} vs {want}",
+                rhs[i]
+            );
         }
         for (k, &e) in m.jac.concat().iter().enumerate() {
             let want = m.g.eval(e, &env);
-            assert!(close(jac[k], want, 1e-14), "jac[{k}]: {} vs {want}", jac[k]);
+            assert_eq!(
+                jac[k].to_bits(),
+                want.to_bits(),
+                "jac[{k}]: {} vs {want}",
+                jac[k]
+            );
         }
     }
 }
