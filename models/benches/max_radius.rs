@@ -84,6 +84,73 @@ fn main() {
         p[model.param_slot(n).unwrap()] = v;
     }
 
+    println!("cost of one model evaluation at the initial point (what a stage costs)");
+    let mut f = vec![0.0; 10];
+    let mut jac = vec![0.0; 100];
+    let t_rhs = time(budget, || {
+        model.rhs(0.0, black_box(&y0), &p, &mut f);
+        f[0]
+    });
+    let t_both = time(budget, || {
+        model.rhs_and_jacobian(0.0, black_box(&y0), &p, &mut f, &mut jac);
+        jac[0]
+    });
+    let mut s = vec![0.0; 40];
+    let mut ds = vec![0.0; 40];
+    let t_prod = time(budget, || {
+        // The variational product A S for 4 columns, dense, as a reference.
+        for c in 0..4 {
+            for i in 0..10 {
+                ds[c * 10 + i] = (0..10).map(|j| jac[i * 10 + j] * s[c * 10 + j]).sum();
+            }
+        }
+        s[0] += 1e-300;
+        ds[0]
+    });
+    let t_sparse = time(budget, || {
+        // The same product skipping the zero entries of A (about two thirds
+        // of the polar_mass Jacobian): a baseline for the variational system.
+        ds.fill(0.0);
+        for i in 0..10 {
+            for j in 0..10 {
+                let a = jac[i * 10 + j];
+                if a != 0.0 {
+                    for c in 0..4 {
+                        ds[c * 10 + i] += a * s[c * 10 + j];
+                    }
+                }
+            }
+        }
+        s[0] += 1e-300;
+        ds[0]
+    });
+    let nonzero = jac.iter().filter(|v| **v != 0.0).count();
+    println!("{:<34} {:>10} {:>8}", "", "time (ns)", "ratio");
+    println!(
+        "{:<34} {:>10.1} {:>8.2}",
+        "rhs",
+        t_rhs.as_secs_f64() * 1e9,
+        1.0
+    );
+    println!(
+        "{:<34} {:>10.1} {:>8.2}",
+        "rhs_and_jacobian",
+        t_both.as_secs_f64() * 1e9,
+        t_both.as_secs_f64() / t_rhs.as_secs_f64()
+    );
+    println!(
+        "{:<34} {:>10.1} {:>8.2}",
+        "dense A S, 10 x 10 times 10 x 4",
+        t_prod.as_secs_f64() * 1e9,
+        t_prod.as_secs_f64() / t_rhs.as_secs_f64()
+    );
+    println!(
+        "{:<34} {:>10.1} {:>8.2}\n",
+        format!("A S skipping zeros ({nonzero}/100 nonzero)"),
+        t_sparse.as_secs_f64() * 1e9,
+        t_sparse.as_secs_f64() / t_rhs.as_secs_f64()
+    );
+
     println!("one propagation 0 -> 3.32 of state + costate (10 variables), converged costates");
     println!(
         "{:<8} {:>28} {:>7} {:>12} {:>10}",
