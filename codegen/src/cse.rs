@@ -4,12 +4,15 @@
 //! *is* the elimination); a [`Program`] schedules the nodes reachable from the
 //! outputs in topological order and decides how each is spelled: a node used
 //! more than once becomes a temporary (`let tK = ...;`, computed once), a node
-//! used once is written inline where it is used, and constants and symbols are
-//! always inline. The program owns a copy of the nodes it needs, so the graph
+//! used once is written inline where it is used (unless that would nest more
+//! than 16 operations deep), and constants and symbols are always inline. The program owns a copy of the nodes it needs, so the graph
 //! may keep growing after it is built.
 
 use crate::eval::eval_node;
 use crate::ir::{ExprId, Graph, Node, Sym, SymKind};
+
+/// Deepest nesting of operations written inline in one expression.
+const MAX_INLINE_DEPTH: usize = 16;
 
 /// A CSE'd straight-line schedule computing `outputs` (see the module docs).
 #[derive(Debug, Clone)]
@@ -49,17 +52,24 @@ impl Program {
         {
             uses[c.index()] += 1;
         }
+        // A temporary for every shared operation, and for any operation whose
+        // inlined expression would nest deeper than MAX_INLINE_DEPTH (which keeps
+        // printed equations readable and the printers' recursion shallow).
         let mut n_temps = 0;
-        let temp = nodes
-            .iter()
-            .zip(&uses)
-            .map(|(n, &u)| {
-                (!n.is_leaf() && u > 1).then(|| {
-                    n_temps += 1;
-                    n_temps - 1
-                })
-            })
-            .collect();
+        let mut temp = vec![None; nodes.len()];
+        let mut depth = vec![0usize; nodes.len()];
+        for (i, n) in nodes.iter().enumerate() {
+            if n.is_leaf() {
+                continue;
+            }
+            let d = 1 + n.children().map(|c| depth[c.index()]).max().unwrap_or(0);
+            if uses[i] > 1 || d > MAX_INLINE_DEPTH {
+                temp[i] = Some(n_temps);
+                n_temps += 1;
+            } else {
+                depth[i] = d;
+            }
+        }
         let syms = g.syms.iter().map(|s| (s.name.clone(), s.kind)).collect();
         Program {
             nodes,

@@ -183,3 +183,23 @@ fn pretty_layout_parses_back_to_the_same_tokens() {
         assert_eq!(back.to_string(), ts.to_string());
     }
 }
+
+#[test]
+fn long_single_use_chains_are_cut_into_temporaries() {
+    let mut g = Graph::new();
+    let x = g.symbol("x", SymKind::State);
+    let terms: Vec<ExprId> = (1..=40)
+        .map(|k| {
+            let c = g.constant(f64::from(k));
+            let p = g.mul(c, x);
+            g.sin(p)
+        })
+        .collect();
+    let s = g.sum(&terms);
+    let p = Program::new(&g, &[s]);
+    assert!(p.len_temps() >= 2, "{}", p.to_text(&[]));
+    let text = p.to_text(&[]);
+    assert!(text.lines().all(|l| l.matches('(').count() <= 32), "{text}");
+    let want: f64 = (1..=40).map(|k| (f64::from(k) * 0.3).sin()).sum();
+    assert!((p.eval(&|_| 0.3)[0] - want).abs() < 1e-13);
+}
