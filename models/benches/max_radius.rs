@@ -4,9 +4,6 @@
 //!
 //! `cargo bench -p costate-models --bench max_radius`
 
-#[path = "../../runtime/tests/common/polar_mass_hand.rs"]
-mod polar_mass_hand;
-
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -15,9 +12,6 @@ use costate_runtime::integrate::Options;
 use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
 use costate_runtime::variational::Propagator;
-use costate_runtime::Model;
-
-static HAND: polar_mass_hand::PolarMassHand = polar_mass_hand::PolarMassHand;
 
 /// Best (smallest) per-call wall time of `f` over batches of repeated calls,
 /// each batch about 20 ms, for about `budget` overall. The minimum rather than
@@ -45,16 +39,12 @@ fn us(d: Duration) -> f64 {
 }
 
 fn main() {
-    let (model, which): (&'static dyn Model, &str) =
-        match costate_models::registry::find("polar_mass") {
-            Some(m) => (m, "generated polar_mass"),
-            None => (
-                &HAND,
-                "hand-written polar_mass (no generated model registered)",
-            ),
-        };
+    let Some(model) = costate_models::registry::find("polar_mass") else {
+        eprintln!("polar_mass is not registered");
+        std::process::exit(1);
+    };
     let budget = Duration::from_millis(600);
-    println!("max-radius benchmarks, model: {which}\n");
+    println!("max-radius benchmarks, model: generated polar_mass\n");
 
     let mission = MaxRadius::new(model);
     let (outcome, _, z) = mission.run().expect("mission set-up");

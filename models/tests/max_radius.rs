@@ -9,15 +9,12 @@ use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
 use costate_runtime::Model;
 
+/// Written by hand from the Hamiltonian (runtime test fixture), to check the generated model.
 static HAND: polar_mass_hand::PolarMassHand = polar_mass_hand::PolarMassHand;
 
-/// The mission under test: the registered (generated) `polar_mass` when there is
-/// one, else the hand-written reference.
+/// The mission under test, on the registered (generated) `polar_mass`.
 fn mission() -> MaxRadius {
-    match costate_models::registry::find("polar_mass") {
-        Some(m) => MaxRadius::new(m),
-        None => MaxRadius::new(&HAND),
-    }
+    MaxRadius::new(costate_models::registry::find("polar_mass").expect("polar_mass is registered"))
 }
 
 /// Bryson and Ho (section 2.5) give r(tf) = 1.525 (three decimals printed).
@@ -211,9 +208,8 @@ fn parameters_change_the_answer_and_bad_values_are_refused() {
 
 #[test]
 fn hand_reference_and_registered_model_agree() {
-    let Some(gen) = costate_models::registry::find("polar_mass") else {
-        return;
-    };
+    // The hand-written model is an independent derivation of the same equations.
+    let gen = costate_models::registry::find("polar_mass").expect("polar_mass is registered");
     let y = [1.1, 0.3, 0.05, 0.9, 0.8, -1.2, 0.0, 0.7, 1.3, 0.2];
     let p = [1.0, 0.1405, 0.0749];
     let (mut a, mut b) = (vec![0.0; 10], vec![0.0; 10]);
