@@ -9,7 +9,7 @@
 //! domain*: where the original evaluates to NaN (`0 * inf`, `0/0`, `inf - inf`,
 //! `sqrt` of a negative number) the rewritten expression may give a number.
 //! Each such rule says so. No rule turns a finite value into a different one;
-//! `sqrt(x^2)` becomes `|x|`, not `x`.
+//! `sqrt(x^2)` becomes `abs(x)`, not `x`.
 //!
 //! Zeros are unsigned: constants store `-0.0` as `0.0`, and `x * 0 = 0` drops
 //! the sign `x` would give the zero. The sign of a zero only shows where a
@@ -39,10 +39,10 @@
 //! | `x^0 = 1`, `x^1 = x`, `(x^m)^n = x^(m n)` | `(x^m)^n = x^(mn)` holds for all real `x` incl. 0 and inf; kept only without `i32` overflow |
 //! | `(-x)^n = x^n` (n even), `-(x^n)` (n odd) | |
 //! | `sqrt(x)^(2k) = x^k` | extends: `sqrt` of a negative number is NaN |
-//! | `|x|^(2k) = x^(2k)` | |
+//! | `abs(x)^(2k) = x^(2k)` | |
 //! | `x^c = x^n` (`powf` with an integer constant `c = n`), `x^0.5 = sqrt(x)` | identical for every `x` up to rounding |
-//! | `sqrt(x^(2k)) = |x^k|` | never `x^k`: the sign is kept |
-//! | `|-x| = |x|`, `||x|| = |x|`, `|x^(2k)| = x^(2k)`, `|sqrt x| = sqrt x`, `|exp x| = exp x`, `|cosh x| = cosh x` | |
+//! | `sqrt(x^(2k)) = abs(x^k)` | never `x^k`: the sign is kept |
+//! | `abs(-x) = abs(x)`; `abs(f) = f` for `f` = `abs(x)`, `x^(2k)`, `sqrt(x)`, `exp(x)`, `cosh(x)` | |
 //! | `sign(sign x) = sign x` | |
 //! | `f(-x) = -f(x)` for odd `f` = sin, tan, asin, atan, sinh, tanh; `f(-x) = f(x)` for even `f` = cos, cosh | |
 //! | `min(x, x) = max(x, x) = x` | |
@@ -190,11 +190,13 @@ impl Graph {
             Node::Const(c) => self.constant(-c),
             Node::Neg(x) => x,
             Node::Bin(Op2::Sub, x, y) => self.make_bin(Op2::Sub, y, x),
-            Node::Bin(op @ (Op2::Mul | Op2::Div), p, q) if self.as_const(p).is_some() => {
-                let c = self.as_const(p).map(|c| -c).unwrap_or_default();
-                let c = self.constant(c);
-                self.make_bin(op, c, q)
-            }
+            Node::Bin(op @ (Op2::Mul | Op2::Div), p, q) => match self.as_const(p) {
+                Some(c) => {
+                    let c = self.constant(-c);
+                    self.make_bin(op, c, q)
+                }
+                None => self.raw(Node::Neg(a)),
+            },
             _ => self.raw(Node::Neg(a)),
         }
     }
