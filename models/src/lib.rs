@@ -11,4 +11,8 @@ pub mod orbital;
 pub mod polar;
 pub mod registry;
 
+/// The tutorial (`docs/tutorial.md`), included here so that `cargo test` compiles and runs its examples.
+#[doc = include_str!("../../docs/tutorial.md")]
+pub mod tutorial {}
+
 pub use costate_runtime as runtime;
