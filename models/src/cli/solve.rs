@@ -103,7 +103,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     mission.set_partials(args.partials.mode());
     if args.list_parameters {
         for p in mission.parameters() {
-            println!("{:<8} {:>12}  {}", p.name, p.value, p.doc);
+            let v = p.value;
+            let shown = if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+                format!("{v:e}")
+            } else {
+                format!("{v}")
+            };
+            println!("{:<8} {:>12}  {}", p.name, shown, p.doc);
         }
         return Ok(());
     }
