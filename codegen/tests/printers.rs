@@ -1,5 +1,8 @@
 //! The audit printers, the operation count, and the shape of emitted tokens.
 
+#[path = "support/sources.rs"]
+mod sources;
+
 use costate_codegen::pretty::pretty;
 use costate_codegen::print::latex_name;
 use costate_codegen::{ExprId, Graph, Node, Op2, OpCount, Program, Sym, SymKind};
@@ -202,4 +205,45 @@ fn long_single_use_chains_are_cut_into_temporaries() {
     assert!(text.lines().all(|l| l.matches('(').count() <= 32), "{text}");
     let want: f64 = (1..=40).map(|k| (f64::from(k) * 0.3).sin()).sum();
     assert!((p.eval(&|_| 0.3)[0] - want).abs() < 1e-13);
+}
+
+/// Temporaries `tK` referenced on a line (text printer spelling).
+fn temps_used(line: &str) -> Vec<usize> {
+    line.split(|c: char| !c.is_alphanumeric())
+        .filter_map(|w| w.strip_prefix('t').and_then(|k| k.parse().ok()))
+        .collect()
+}
+
+#[test]
+fn printers_define_every_temporary_before_use_and_balance_delimiters() {
+    for a in [sources::all_ops_graph(), sources::random_graph()] {
+        let p = Program::new(&a.g, &a.outputs);
+        let text = p.to_text(&[]);
+        let mut defined = 0;
+        for line in text.lines() {
+            let (lhs, rhs) = line.split_once(" = ").expect("one equation per line");
+            assert!(temps_used(rhs).iter().all(|&k| k < defined), "{line}");
+            if lhs.starts_with('t') {
+                assert_eq!(lhs, format!("t{defined}"));
+                defined += 1;
+            }
+            assert_eq!(rhs.matches('(').count(), rhs.matches(')').count(), "{line}");
+        }
+        assert_eq!(defined, p.len_temps());
+        assert_eq!(text.lines().count(), p.len_temps() + p.len_outputs());
+        let latex = p.to_latex(&[]);
+        for line in latex.lines() {
+            assert_eq!(
+                line.matches('{').count(),
+                line.matches('}').count(),
+                "{line}"
+            );
+            assert_eq!(
+                line.matches("\\left").count(),
+                line.matches("\\right").count(),
+                "{line}"
+            );
+        }
+        assert_eq!(latex.lines().count(), p.len_temps() + p.len_outputs() + 2);
+    }
 }
