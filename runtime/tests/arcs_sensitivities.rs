@@ -507,3 +507,29 @@ fn energy_cut_off_as_in_b14() {
     assert!((0.5 * (yf[2] * yf[2] + yf[3] * yf[3]) - 1.0 / yf[0] + 0.48).abs() < 1e-12);
     assert_matches_differences(&problem, &z, 1e-5);
 }
+
+/// With the sensitivities in the step-size control the integrator takes more
+/// steps at the same tolerance, and the partials still match the differences.
+#[test]
+fn sensitivities_under_error_control() {
+    let two_arcs = |control: bool| {
+        let mut p = Problem::single(
+            0.0,
+            initial(),
+            Arc::new(&PM, THRUST.to_vec(), End::Unknown(4)),
+            5,
+            options(),
+        );
+        p.arcs
+            .push(Arc::new(&PM, vec![1.0, 0.05, 0.02], End::At(3.0)));
+        p.junctions.push(Box::new(Select::identity(10)));
+        p.control_sensitivities = control;
+        p
+    };
+    let z = [-1.0, 0.5, 1.2, 0.1, 1.4];
+    let state_only = two_arcs(false).shoot(&z, true).unwrap().steps();
+    let controlled = two_arcs(true);
+    let steps = controlled.shoot(&z, true).unwrap().steps();
+    assert!(steps > state_only, "{steps} vs {state_only}");
+    assert_matches_differences(&controlled, &z, 1e-5);
+}
