@@ -277,25 +277,34 @@ fn main() {
         );
     }
 
-    println!("\nrobustness: 20 guesses, each unknown of the solution scaled by 1 + U(-0.2, 0.2), splitmix64 seed 20261213");
-    let mut rng = SplitMix(20261213);
-    let (mut ok, mut steps) = (0, 0);
-    for _ in 0..20 {
-        let mut m = MaxRadius::new(model);
-        for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
-            *g = zi * (1.0 + 0.2 * (2.0 * rng.next() - 1.0));
-        }
-        let (o, _, _) = m.run().unwrap();
-        if o.converged && (o.figure("r_tf").unwrap() - outcome.figure("r_tf").unwrap()).abs() < 1e-9
-        {
-            ok += 1;
-            steps += o.iterations;
-        }
-    }
+    println!("\nrobustness: 20 guesses, each unknown of the solution scaled by 1 + U(-a, a), splitmix64 seed 20261213");
     println!(
-        "converged to the same solution: {ok} of 20, mean Newton steps {:.1}",
-        steps as f64 / ok.max(1) as f64
+        "{:<6} {:>22} {:>18}",
+        "a", "same solution (of 20)", "mean Newton steps"
     );
+    for amplitude in [0.2, 0.5, 1.0] {
+        let mut rng = SplitMix(20261213);
+        let (mut ok, mut steps) = (0, 0);
+        for _ in 0..20 {
+            let mut m = MaxRadius::new(model);
+            for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
+                *g = zi * (1.0 + amplitude * (2.0 * rng.next() - 1.0));
+            }
+            let (o, _, _) = m.run().unwrap();
+            if o.converged
+                && (o.figure("r_tf").unwrap() - outcome.figure("r_tf").unwrap()).abs() < 1e-9
+            {
+                ok += 1;
+                steps += o.iterations;
+            }
+        }
+        println!(
+            "{:<6} {:>22} {:>18.1}",
+            amplitude,
+            ok,
+            steps as f64 / ok.max(1) as f64
+        );
+    }
 }
 
 /// The generator of `models/tests/max_radius.rs`, same seed, same guesses.
