@@ -1,6 +1,7 @@
 //! The audit: the derived equations as text and LaTeX, built at expansion time
 //! so that a reviewer can hold them against a paper (`costate audit MODEL`).
 
+use crate::print::latex_name;
 use crate::{ExprId, OpCount, Program};
 
 use super::check::Checked;
@@ -17,25 +18,39 @@ pub struct Audit {
     pub both_ops: OpCount,
 }
 
-/// Nonzero entries of a matrix, with names `d row / d column`.
+/// Nonzero entries of a matrix, with names `d(row)/d(column)` and their LaTeX.
 fn nonzero(
     d: &Derived,
     rows: &[Vec<ExprId>],
     row_names: &[String],
     col_names: &[String],
-) -> (Vec<ExprId>, Vec<String>) {
+) -> (Vec<ExprId>, Vec<String>, Vec<String>) {
     let g = &d.lowered.g;
     let mut outs = Vec::new();
     let mut names = Vec::new();
+    let mut latex = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         for (j, &e) in row.iter().enumerate() {
             if g.as_const(e) != Some(0.0) {
                 outs.push(e);
                 names.push(format!("d({})/d({})", row_names[i], col_names[j]));
+                latex.push(format!(
+                    "\\frac{{\\partial {}}}{{\\partial {}}}",
+                    tex_rate_or_name(&row_names[i]),
+                    latex_name(&col_names[j])
+                ));
             }
         }
     }
-    (outs, names)
+    (outs, names, latex)
+}
+
+/// `r[0]'` as `\dot{r_{0}}`; any other name as a symbol.
+fn tex_rate_or_name(name: &str) -> String {
+    match name.strip_suffix('\'') {
+        Some(base) => format!("\\dot{{{}}}", latex_name(base)),
+        None => latex_name(name),
+    }
 }
 
 /// Builds the audit of a derived model.
@@ -52,9 +67,9 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let laws: Vec<ExprId> = d.control_map.iter().map(|(_, e)| *e).collect();
     let laws_prog = Program::new(g, &laws);
     let rhs_prog = Program::new(g, &d.rhs);
-    let (jac_outs, jac_names) = nonzero(d, &d.jacobian, &rates, &order);
+    let (jac_outs, jac_names, jac_tex) = nonzero(d, &d.jacobian, &rates, &order);
     let jac_prog = Program::new(g, &jac_outs);
-    let (pjac_outs, pjac_names) = nonzero(d, &d.param_jacobian, &rates, &porder);
+    let (pjac_outs, pjac_names, _) = nonzero(d, &d.param_jacobian, &rates, &porder);
     let pjac_prog = Program::new(g, &pjac_outs);
     let both: Vec<ExprId> = d.rhs.iter().chain(&jac_outs).copied().collect();
     let both_prog = Program::new(g, &both);
@@ -62,6 +77,7 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
 
     let mut f_outs = Vec::new();
     let mut f_names = Vec::new();
+    let mut f_tex = Vec::new();
     for ((f, grad), decl) in d
         .functions
         .iter()
@@ -70,12 +86,13 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     {
         f_outs.push(*f);
         f_names.push(decl.name.text.clone());
+        f_tex.push(latex_name(&decl.name.text));
         let cols: Vec<String> = order
             .iter()
             .cloned()
             .chain([m.independent.text.clone()])
             .collect();
-        let (o, n) = nonzero(
+        let (o, n, tex) = nonzero(
             d,
             std::slice::from_ref(grad),
             std::slice::from_ref(&decl.name.text),
@@ -83,6 +100,7 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         );
         f_outs.extend(o);
         f_names.extend(n);
+        f_tex.extend(tex);
     }
     let f_prog = Program::new(g, &f_outs);
 
@@ -167,14 +185,16 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         latex.push_str(&format!("% {line}\n"));
     }
     latex.push_str("% Canonical equations, controls held fixed\n");
-    latex.push_str(&open.to_latex(&rates));
+    let rates_tex: Vec<String> = rates.iter().map(|r| tex_rate_or_name(r)).collect();
+    latex.push_str(&open.to_latex(&rates_tex));
     latex.push_str("% Control laws\n");
-    latex.push_str(&laws_prog.to_latex(&control_names));
+    let controls_tex: Vec<String> = control_names.iter().map(|n| latex_name(n)).collect();
+    latex.push_str(&laws_prog.to_latex(&controls_tex));
     latex.push_str("% Closed-loop Jacobian (nonzero entries)\n");
-    latex.push_str(&jac_prog.to_latex(&jac_names));
+    latex.push_str(&jac_prog.to_latex(&jac_tex));
     if !f_outs.is_empty() {
         latex.push_str("% Boundary and switching functions and their gradients\n");
-        latex.push_str(&f_prog.to_latex(&f_names));
+        latex.push_str(&f_prog.to_latex(&f_tex));
     }
     for line in ops.lines() {
         latex.push_str(&format!("% {line}\n"));
