@@ -580,4 +580,92 @@ mod tests {
         assert!(err("modl M = \"m\";").contains("expected `model`"));
         assert!(err("#[derive(Debug)] model M = \"m\";").contains("doc comments"));
     }
+
+    /// Every operator and function of the language, lowered to the graph and
+    /// evaluated by its interpreter, against the same formula in plain Rust
+    /// (argument order of `atan2`, sign of `cross`, `^` with integer, negative
+    /// and real exponents, unary minus, components, vector literals).
+    #[test]
+    fn every_function_lowers_to_its_meaning() {
+        use costate_codegen::model::{check, derive};
+        let src = "model M = \"m\"; independent t; param k, n: vec3; input a; \
+                   state r: vec3 -> mu, m -> lam; \
+                   let w = cross(r, n) / norm(r) + [m, -m, 2]*k - r; \
+                   control f: vec3 = unit(mu); \
+                   hamiltonian = dot(mu, w) + lam*(a*sign(m - 0.5) + abs(r[1]) + min(m, k) + max(m, k) \
+                       + atan2(r[0], r[1]) + m^0.5 + m^k + exp(ln(m)) + sin(t)*cos(t) + tan(m) \
+                       + asin(m/2) + acos(m/2) + atan(m) + sinh(m) + cosh(m) + tanh(m) - -m \
+                       + dot(f, r) + r[2]^-2 + sqrt(m)^3);";
+        let parsed: Parsed = syn::parse_str(src).unwrap();
+        let checked = check::check(&parsed.0).unwrap();
+        let d = derive::derive(&checked);
+        let g = &d.lowered.g;
+        let (r, n, mu, f) = (
+            [0.3, -0.8, 0.5],
+            [0.2, 0.4, -0.9],
+            [0.7, -0.1, 0.4],
+            [0.6, 0.0, 0.8],
+        );
+        let (m, lam, k, a, t) = (0.9, 1.7, 1.3, 0.25, 0.4);
+        let value = |name: &str| -> f64 {
+            let comp = |v: [f64; 3]| v[name.as_bytes()[name.len() - 2] as usize - b'0' as usize];
+            match name {
+                "m" => m,
+                "lam" => lam,
+                "k" => k,
+                "a" => a,
+                "t" => t,
+                _ if name.starts_with("r[") => comp(r),
+                _ if name.starts_with("n[") => comp(n),
+                _ if name.starts_with("mu[") => comp(mu),
+                _ if name.starts_with("f[") => comp(f),
+                _ => f64::NAN,
+            }
+        };
+        let env = |s| value(g.sym_name(s));
+        let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+        let norm_r = dot(r, r).sqrt();
+        let cross = [
+            r[1] * n[2] - r[2] * n[1],
+            r[2] * n[0] - r[0] * n[2],
+            r[0] * n[1] - r[1] * n[0],
+        ];
+        let lit = [m, -m, 2.0];
+        let w: Vec<f64> = (0..3)
+            .map(|i| cross[i] / norm_r + lit[i] * k - r[i])
+            .collect();
+        let sign = |x: f64| x.signum();
+        let expected = dot(mu, [w[0], w[1], w[2]])
+            + lam
+                * (a * sign(m - 0.5)
+                    + r[1].abs()
+                    + m.min(k)
+                    + m.max(k)
+                    + r[0].atan2(r[1])
+                    + m.powf(0.5)
+                    + m.powf(k)
+                    + m.ln().exp()
+                    + t.sin() * t.cos()
+                    + m.tan()
+                    + (m / 2.0).asin()
+                    + (m / 2.0).acos()
+                    + m.atan()
+                    + m.sinh()
+                    + m.cosh()
+                    + m.tanh()
+                    + m
+                    + dot(f, r)
+                    + r[2].powi(-2)
+                    + m.sqrt().powi(3));
+        let got = g.eval(d.lowered.h, &env);
+        assert!(
+            (got - expected).abs() < 1e-13 * expected.abs(),
+            "{got} vs {expected}"
+        );
+        // The control law, closed: unit(mu).
+        let norm_mu = dot(mu, mu).sqrt();
+        for (i, (_, law)) in d.control_map.iter().enumerate() {
+            assert!((g.eval(*law, &env) - mu[i] / norm_mu).abs() < 1e-15);
+        }
+    }
 }
