@@ -107,25 +107,30 @@ fn launch_hamiltonian_is_constant_for_constant_thrust_acceleration() {
 }
 
 #[test]
-fn launch_regular_free_keeps_the_b5_vector() {
-    let m = model("launch_regular_free");
-    let p = params(
-        m,
-        &[
-            ("gm", &[398600.4418]),
-            ("a", &[0.0213]),
-            ("omega_max", &[0.0279]),
-        ],
-    );
-    let y0 = launch_y(true);
-    let y1 = flow(m, &p, 100.0, 160.0, &y0);
-    for c in ["b5_x", "b5_y", "b5_z"] {
-        let (s0, s1) = (
-            function(m, c, 100.0, &y0, &p),
-            function(m, c, 160.0, &y1, &p),
-        );
-        // lambda x v ~ 8, mu x r ~ 15: the scale of the terms of (B5).
-        assert_conserved(&format!("(B5) {c}"), s0, s1, 15.0, 1e-10);
+fn the_unconstrained_arcs_keep_the_b5_vector() {
+    // Phase 3 (f integrated) and phase 4 (f = lambda-hat, f x sigma = 0).
+    for (name, with_f) in [
+        ("launch_regular_free", true),
+        ("launch_singular_free", false),
+    ] {
+        let m = model(name);
+        let mut named: Vec<(&str, &[f64])> = vec![("gm", &[398600.4418]), ("a", &[0.0213])];
+        if with_f {
+            named.push(("omega_max", &[0.0279]));
+        }
+        let p = params(m, &named);
+        let y0 = launch_y(with_f);
+        let y1 = flow(m, &p, 100.0, 160.0, &y0);
+        for c in ["b5_x", "b5_y", "b5_z"] {
+            let (s0, s1) = (
+                function(m, c, 100.0, &y0, &p),
+                function(m, c, 160.0, &y1, &p),
+            );
+            // lambda x v ~ 8, mu x r ~ 15: the scale of the terms of (B5).
+            assert_conserved(&format!("{name} (B5) {c}"), s0, s1, 15.0, 1e-10);
+        }
+        let (h0, h1) = (m.hamiltonian(100.0, &y0, &p), m.hamiltonian(160.0, &y1, &p));
+        assert_conserved(&format!("{name} H"), h0, h1, 0.02, 1e-10);
     }
 }
 
