@@ -132,12 +132,16 @@ use proc_macro2::TokenTree;
 ///   `function`, `function_gradient`, `audit_text`, `audit_latex`.
 /// - `impl costate_runtime::DualModel`: `rhs_dual`, `hamiltonian_open_loop_dual`
 ///   (controls given), `hamiltonian_dual`, `function_dual`.
-/// - Inherent constants `TypeName::AUDIT` (the audit text), `RHS_OPS` and
-///   `JACOBIAN_OPS` (operation counts as text) and `EXPANSION_MICROS` (how long
-///   this macro invocation took, measured by the macro itself).
+/// - Inherent constants `TypeName::AUDIT` and `AUDIT_LATEX` (the audit),
+///   `RHS_OPS` and `JACOBIAN_OPS` (operation counts as text), `RHS_OP_TOTAL` and
+///   `JACOBIAN_OP_TOTAL`, and `EXPANSION_MICROS` (how long this macro invocation
+///   took, measured by the macro itself).
 /// - `#[cfg(test)] mod <registered_name>_checks` with the tests `jacobian`,
-///   `param_jacobian`, `rhs_is_symplectic_gradient`, `hamiltonian` and
-///   `function_gradients`, each calling `costate_runtime::check` at sample points.
+///   `rhs_is_symplectic_gradient` and `hamiltonian`, plus `param_jacobian` when
+///   the model has parameters or inputs and `function_gradients` when it declares
+///   functions; each calls `costate_runtime::check` at five sample points and
+///   panics with the model, the entry and both values on a mismatch. (They are
+///   compiled only in the crate's own `cargo test`, not in doc tests.)
 ///
 /// # Errors
 ///
