@@ -68,7 +68,8 @@ fn rosenbrock_converges_quadratically() {
     assert_eq!(rep.unknown("x1"), Some(rep.x[1]));
     let text = rep.to_string();
     assert!(text.contains("converged"), "{text}");
-    assert_eq!(text.lines().count(), rep.iterations.len() + 2);
+    assert_eq!(text.lines().count(), rep.iterations.len() + 2 + 2);
+    assert!(text.contains("\n  r1 = "), "{text}");
 }
 
 #[test]

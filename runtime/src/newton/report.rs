@@ -54,7 +54,8 @@ impl<E> Report<E> {
 }
 
 impl<E: fmt::Display> fmt::Display for Report<E> {
-    /// The iteration table, then the outcome: what `costate solve` prints.
+    /// The iteration table, the outcome, then the residuals at the last
+    /// accepted point by name: what `costate solve` prints.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
@@ -75,8 +76,13 @@ impl<E: fmt::Display> fmt::Display for Report<E> {
                 "converged: residual norm {:.3e} after {} steps",
                 self.residual_norm,
                 self.steps()
-            ),
-            Err(e) => write!(f, "not converged: {e}"),
+            )?,
+            Err(e) => write!(f, "not converged: {e}")?,
         }
+        // The residuals by name show which condition is not met.
+        for (name, r) in self.residual_names.iter().zip(&self.residuals) {
+            write!(f, "\n  {name} = {r:.3e}")?;
+        }
+        Ok(())
     }
 }
