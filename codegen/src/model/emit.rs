@@ -67,8 +67,17 @@ enum Num {
     Dual,
 }
 
+/// An output slice of a generated method: its name, length, and which outputs
+/// of the program are written into it.
+type Sink = (TokenStream, usize, std::ops::Range<usize>);
+
 /// The statements computing `outputs`, writing output `i` to `write(i)`.
 /// Constant-zero outputs are skipped when `skip_zeros` (the caller zero-fills).
+///
+/// The statements start by re-slicing every input and output slice they use to
+/// its exact length (`let y = &y[..10];`): one bounds check up front, after
+/// which the compiler can prove every constant index in range and drop the
+/// per-access checks of the straight-line code.
 fn body(
     d: &Derived,
     reads: &Reads,
@@ -76,20 +85,36 @@ fn body(
     num: Num,
     skip_zeros: bool,
     write: &dyn Fn(usize) -> TokenStream,
+    sinks: &[Sink],
 ) -> (TokenStream, bool) {
-    let g = &d.lowered.g;
+    let l = &d.lowered;
+    let g = &l.g;
     let kept: Vec<usize> = (0..outputs.len())
         .filter(|&i| !(skip_zeros && g.as_const(outputs[i]) == Some(0.0)))
         .collect();
     let outs: Vec<ExprId> = kept.iter().map(|&i| outputs[i]).collect();
     let prog = Program::new(g, &outs);
-    let uses_t = prog.symbols().contains(&reads.t);
+    let used = prog.symbols();
+    let uses_t = used.contains(&reads.t);
+    let mut tokens = TokenStream::new();
+    for (slice, syms) in [(quote!(y), &l.y), (quote!(p), &l.p), (quote!(u), &l.u)] {
+        if used.iter().any(|s| syms.contains(s)) {
+            let n = lit(syms.len());
+            tokens.extend(quote!(let #slice = &#slice[..#n];));
+        }
+    }
+    for (slice, len, range) in sinks {
+        if kept.iter().any(|i| range.contains(i)) {
+            let n = lit(*len);
+            tokens.extend(quote!(let #slice = &mut #slice[..#n];));
+        }
+    }
     let read = |s: Sym| reads.read(s);
     let write_kept = |k: usize| write(kept[k]);
-    let tokens = match num {
+    tokens.extend(match num {
         Num::F64 => prog.emit_f64(&read, &write_kept),
         Num::Dual => prog.emit_dual(&read, &write_kept, &quote!(D)),
-    };
+    });
     (tokens, uses_t)
 }
 
@@ -173,8 +198,26 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
         let i = lit(i);
         quote!(jac[#i])
     };
-    let (rhs_body, rhs_t) = body(d, &reads, &d.rhs, Num::F64, false, &write_dy);
-    let (jac_body, jac_t) = body(d, &reads, &jac_flat, Num::F64, true, &write_jac);
+    let dy_sink: Sink = (quote!(dy), dim, 0..dim);
+    let jac_sink: Sink = (quote!(jac), dim * dim, 0..dim * dim);
+    let (rhs_body, rhs_t) = body(
+        d,
+        &reads,
+        &d.rhs,
+        Num::F64,
+        false,
+        &write_dy,
+        std::slice::from_ref(&dy_sink),
+    );
+    let (jac_body, jac_t) = body(
+        d,
+        &reads,
+        &jac_flat,
+        Num::F64,
+        true,
+        &write_jac,
+        std::slice::from_ref(&jac_sink),
+    );
     let both: Vec<ExprId> = d.rhs.iter().chain(&jac_flat).copied().collect();
     let write_both = |i: usize| {
         if i < dim {
@@ -183,20 +226,55 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
             write_jac(i - dim)
         }
     };
-    let (both_body, both_t) = body(d, &reads, &both, Num::F64, true, &write_both);
-    let (pjac_body, pjac_t) = body(d, &reads, &pjac_flat, Num::F64, true, &write_jac);
+    let (both_body, both_t) = body(
+        d,
+        &reads,
+        &both,
+        Num::F64,
+        true,
+        &write_both,
+        &[
+            dy_sink.clone(),
+            (quote!(jac), dim * dim, dim..dim + dim * dim),
+        ],
+    );
+    let (pjac_body, pjac_t) = body(
+        d,
+        &reads,
+        &pjac_flat,
+        Num::F64,
+        true,
+        &write_jac,
+        &[(quote!(jac), dim * np, 0..dim * np)],
+    );
     let out0 = |_: usize| quote!(out[0]);
-    let (h_body, h_t) = body(d, &reads, &[d.hamiltonian], Num::F64, false, &out0);
+    let (h_body, h_t) = body(d, &reads, &[d.hamiltonian], Num::F64, false, &out0, &[]);
     let laws: Vec<ExprId> = d.control_map.iter().map(|(_, e)| *e).collect();
     let write_u = |i: usize| {
         let i = lit(i);
         quote!(u[#i])
     };
-    let (u_body, u_t) = body(d, &reads, &laws, Num::F64, false, &write_u);
+    let (u_body, u_t) = body(
+        d,
+        &reads,
+        &laws,
+        Num::F64,
+        false,
+        &write_u,
+        &[(quote!(u), nu, 0..nu)],
+    );
 
-    let (rhs_dual_body, rhs_dual_t) = body(d, &reads, &d.rhs, Num::Dual, false, &write_dy);
-    let (hopen_body, hopen_t) = body(d, &reads, &[l.h], Num::Dual, false, &out0);
-    let (hdual_body, hdual_t) = body(d, &reads, &[d.hamiltonian], Num::Dual, false, &out0);
+    let (rhs_dual_body, rhs_dual_t) = body(
+        d,
+        &reads,
+        &d.rhs,
+        Num::Dual,
+        false,
+        &write_dy,
+        std::slice::from_ref(&dy_sink),
+    );
+    let (hopen_body, hopen_t) = body(d, &reads, &[l.h], Num::Dual, false, &out0, &[]);
+    let (hdual_body, hdual_t) = body(d, &reads, &[d.hamiltonian], Num::Dual, false, &out0, &[]);
 
     // Functions: one match arm each.
     let mut f_arms = Vec::new();
@@ -213,13 +291,21 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
     };
     for (k, (&f, grad)) in d.functions.iter().zip(&d.function_gradients).enumerate() {
         let k = lit(k);
-        let (b, ut) = body(d, &reads, &[f], Num::F64, false, &out0);
+        let (b, ut) = body(d, &reads, &[f], Num::F64, false, &out0, &[]);
         f_t |= ut;
         f_arms.push(quote!(#k => { let mut out = [0.0_f64; 1]; #b out[0] }));
-        let (b, ut) = body(d, &reads, &[f], Num::Dual, false, &out0);
+        let (b, ut) = body(d, &reads, &[f], Num::Dual, false, &out0, &[]);
         fd_t |= ut;
         fd_arms.push(quote!(#k => { let mut out = [D::from(0.0); 1]; #b out[0] }));
-        let (b, ut) = body(d, &reads, grad, Num::F64, true, &write_grad);
+        let (b, ut) = body(
+            d,
+            &reads,
+            grad,
+            Num::F64,
+            true,
+            &write_grad,
+            &[(quote!(grad), dim, 0..dim)],
+        );
         fg_t |= ut;
         fg_arms.push(quote!(#k => { let mut dt = [0.0_f64; 1]; grad.fill(0.0); #b dt[0] }));
     }
