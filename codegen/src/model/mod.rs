@@ -9,7 +9,7 @@
 //! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
 //!    [`ModelError`]s at the offending tokens;
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
-//! 4. [`derive`]: `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
+//! 4. [`derive`](mod@derive): `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
 //!    fixed, then the control laws substituted, then the closed-loop Jacobian
 //!    and parameter Jacobian, H with the law, function gradients;
 //! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
