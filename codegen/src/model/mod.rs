@@ -7,21 +7,25 @@
 //! 1. [`spec`]: the parsed model (the macro builds it; every node keeps its
 //!    source location);
 //! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
-//!    [`ModelError`]s at the offending tokens;
+//!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`);
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
 //! 4. [`derive`](mod@derive): `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
 //!    fixed, then the control laws substituted, then the closed-loop Jacobian
 //!    and parameter Jacobian, H with the law, function gradients;
 //! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
-//! 6. [`emit`]: `impl Model`, `impl DualModel` and the `#[cfg(test)]` checks.
+//! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `checks`) the
+//!    `#[cfg(test)]` checks.
 
 pub mod audit;
 pub mod builtins;
 pub mod check;
+mod checks;
 pub mod derive;
+mod display;
 pub mod emit;
 pub mod error;
 pub mod lower;
+mod shapes;
 pub mod spec;
 
 #[cfg(test)]
