@@ -14,7 +14,8 @@ mod polar_mass_hand;
 
 use costate_runtime::integrate::{Direction, Options};
 use costate_runtime::shooting::{
-    Arc, End, EventFunction, Junction, Map, Point, Problem, Select, Source, Surface, Trajectory,
+    Arc, End, EventClosures, EventFunction, Junction, Map, Point, Problem, Select, Source, Surface,
+    Trajectory,
 };
 use costate_runtime::Model;
 use polar_coast_hand::PolarCoastHand;
@@ -467,25 +468,20 @@ fn time_dependent_inputs() {
     assert_matches_differences(&problem, &z, 1e-5);
 }
 
-/// Orbital energy `v.v/2 - gm/r` as an event: the energy cut-off of TN D-5117,
-/// whose `delta t_f = -delta H / H'` in (B14) is the generic `dt = -dg/g'`.
-struct Energy(f64);
-impl EventFunction for Energy {
-    fn value(&self, _t: f64, y: &[f64], _p: &[f64]) -> f64 {
-        0.5 * (y[2] * y[2] + y[3] * y[3]) - 1.0 / y[0] - self.0
-    }
-    fn gradient(&self, _t: f64, y: &[f64], _p: &[f64], g: &mut [f64]) -> f64 {
-        g.fill(0.0);
-        g[0] = 1.0 / (y[0] * y[0]);
-        g[2] = y[2];
-        g[3] = y[3];
-        0.0
-    }
-}
-
+/// Orbital energy `v.v/2 - gm/r` as an event (given by two closures): the
+/// energy cut-off of TN D-5117, whose `delta t_f = -delta H / H'` in (B14) is
+/// the generic `dt = -dg/g'`.
 #[test]
 fn energy_cut_off_as_in_b14() {
-    let e = Energy(-0.48);
+    let e = EventClosures(
+        |_t: f64, y: &[f64], _p: &[f64]| 0.5 * (y[2] * y[2] + y[3] * y[3]) - 1.0 / y[0] + 0.48,
+        |_t: f64, y: &[f64], _p: &[f64], g: &mut [f64]| {
+            g[0] = 1.0 / (y[0] * y[0]);
+            g[2] = y[2];
+            g[3] = y[3];
+            0.0
+        },
+    );
     let problem = Problem::single(
         0.0,
         initial(),

@@ -18,6 +18,24 @@ pub trait EventFunction: Send + Sync {
     fn gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
 }
 
+/// An [`EventFunction`] from two closures: the value `g(t, y, p)` and the
+/// gradient (writes `dg/dy`, returns `dg/dt`).
+pub struct EventClosures<V, G>(pub V, pub G);
+
+impl<V, G> EventFunction for EventClosures<V, G>
+where
+    V: Fn(f64, &[f64], &[f64]) -> f64 + Send + Sync,
+    G: Fn(f64, &[f64], &[f64], &mut [f64]) -> f64 + Send + Sync,
+{
+    fn value(&self, t: f64, y: &[f64], p: &[f64]) -> f64 {
+        (self.0)(t, y, p)
+    }
+    fn gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64 {
+        grad.fill(0.0);
+        (self.1)(t, y, p, grad)
+    }
+}
+
 /// The event surface of an event-ended arc.
 #[derive(Clone, Copy)]
 pub enum Surface<'a> {

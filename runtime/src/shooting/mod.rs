@@ -81,7 +81,7 @@ mod record;
 mod system;
 mod trajectory;
 
-pub use arc::{Arc, End, EventFunction, Inputs, Surface};
+pub use arc::{Arc, End, EventClosures, EventFunction, Inputs, Surface};
 pub use condition::{Condition, ConditionPartials, Point};
 pub use error::ShootingError;
 pub use junction::{Junction, Map, Select, Source};
