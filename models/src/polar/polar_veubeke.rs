@@ -24,7 +24,7 @@
 //! # Deviations from the paper
 //!
 //! - **H0 and H1 in polar variables are not printed.** The paper gives them by
-//!   reference (eqs. (3.2), (3.3) of its ref. [1]) and prints only `H1` in the
+//!   reference (eqs. (3.2), (3.3) of its ref. \[1\]) and prints only `H1` in the
 //!   orbital variables, (1.11). `H1` above is (1.11) written back through (1.6)
 //!   and (1.7), which is exact. `H0` is the Kepler Hamiltonian in polar
 //!   variables; its substitution by (1.4)-(1.7) gives (1.10),
