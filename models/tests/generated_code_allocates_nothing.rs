@@ -47,6 +47,7 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         let mut pjac = vec![0.0; n * np];
         let mut u = vec![0.0; m.n_controls()];
         let mut grad = vec![0.0; n];
+        let mut pgrad = vec![0.0; np];
         let before = allocations();
         m.rhs(0.3, &y, &p, &mut dy);
         m.jacobian(0.3, &y, &p, &mut jac);
@@ -58,6 +59,8 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         for k in 0..m.functions().len() {
             sum += m.function(k, 0.3, &y, &p);
             sum += m.function_gradient(k, 0.3, &y, &p, &mut grad);
+            assert!(m.function_param_gradient(k, 0.3, &y, &p, &mut pgrad));
+            sum += pgrad.iter().sum::<f64>();
         }
         let after = allocations();
         assert_eq!(after - before, 0, "model `{}` allocated", m.name());

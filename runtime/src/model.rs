@@ -158,6 +158,21 @@ pub trait Model: Send + Sync {
     /// `dim` scalars); returns its partial derivative with respect to the
     /// independent variable.
     fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
+    /// Gradient of declared function `k` with respect to `p` (written into
+    /// `grad`, `n_params` scalars), for event surfaces that move with a
+    /// parameter unknown. Returns whether the model provides it: the default
+    /// writes nothing and returns `false`, and callers then difference
+    /// [`Model::function`] instead. Generated models return the exact gradient.
+    fn function_param_gradient(
+        &self,
+        _k: usize,
+        _t: f64,
+        _y: &[f64],
+        _p: &[f64],
+        _grad: &mut [f64],
+    ) -> bool {
+        false
+    }
 
     /// The derived equations as plain text (state and costate equations, Jacobian,
     /// CSE temporaries named before use, operation counts), for an audit against a

@@ -52,6 +52,9 @@ pub(super) fn emit_checks(m: &Checked, d: &Derived) -> TokenStream {
     }
     if !m.functions.is_empty() {
         tests.push(("function_gradients", quote!(function_gradients)));
+        if !l.p.is_empty() {
+            tests.push(("function_param_gradients", quote!(function_param_gradients)));
+        }
     }
     let tests = tests.into_iter().map(|(name, check)| {
         let f = format_ident!("{}", name);

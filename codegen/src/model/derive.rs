@@ -27,6 +27,9 @@ pub struct Derived {
     pub functions: Vec<ExprId>,
     /// Per function: its gradient in `y`, then its partial in the independent variable.
     pub function_gradients: Vec<Vec<ExprId>>,
+    /// Per function: its gradient in `p` (how an event surface moves with a
+    /// parameter unknown).
+    pub function_param_gradients: Vec<Vec<ExprId>>,
 }
 
 /// Derives a checked model.
@@ -71,6 +74,7 @@ pub fn derive(m: &Checked) -> Derived {
             grad
         })
         .collect();
+    let function_param_gradients = functions.iter().map(|&f| l.g.gradient(f, &l.p)).collect();
     Derived {
         lowered: l,
         rhs_open,
@@ -81,5 +85,6 @@ pub fn derive(m: &Checked) -> Derived {
         hamiltonian,
         functions,
         function_gradients,
+        function_param_gradients,
     }
 }

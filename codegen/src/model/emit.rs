@@ -289,8 +289,25 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
             quote!(dt[0])
         }
     };
+    let mut fp_arms = Vec::new();
+    let mut fp_t = false;
+    let write_pgrad = |i: usize| {
+        let i = lit(i);
+        quote!(grad[#i])
+    };
     for (k, (&f, grad)) in d.functions.iter().zip(&d.function_gradients).enumerate() {
+        let (b, ut) = body(
+            d,
+            &reads,
+            &d.function_param_gradients[k],
+            Num::F64,
+            true,
+            &write_pgrad,
+            &[(quote!(grad), np, 0..np)],
+        );
+        fp_t |= ut;
         let k = lit(k);
+        fp_arms.push(quote!(#k => { grad.fill(0.0); #b true }));
         let (b, ut) = body(d, &reads, &[f], Num::F64, false, &out0, &[]);
         f_t |= ut;
         f_arms.push(quote!(#k => { let mut out = [0.0_f64; 1]; #b out[0] }));
@@ -309,6 +326,25 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
         fg_t |= ut;
         fg_arms.push(quote!(#k => { let mut dt = [0.0_f64; 1]; grad.fill(0.0); #b dt[0] }));
     }
+    // Exact for every declared function, so `true` except for an index out of
+    // range (where `function` gives NaN). A model without declared functions
+    // keeps the trait's default.
+    let fpt = t_param(fp_t, quote!(f64));
+    let function_param_gradient_fn = if fp_arms.is_empty() {
+        TokenStream::new()
+    } else {
+        quote! {
+            fn function_param_gradient(&self, k: usize, #fpt, y: &[f64], p: &[f64], grad: &mut [f64]) -> bool {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(p.len(), #np_l);
+                debug_assert_eq!(grad.len(), #np_l);
+                match k {
+                    #(#fp_arms)*
+                    _ => false,
+                }
+            }
+        }
+    };
     let (function_fn, function_gradient_fn, function_dual_fn) = if f_arms.is_empty() {
         (
             quote! {
@@ -490,6 +526,7 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
             }
             #function_fn
             #function_gradient_fn
+            #function_param_gradient_fn
             fn audit_text(&self) -> Option<&'static str> { Some(Self::AUDIT) }
             fn audit_latex(&self) -> Option<&'static str> { Some(Self::AUDIT_LATEX) }
         }

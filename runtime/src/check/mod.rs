@@ -15,7 +15,9 @@
 //! - [`hamiltonian`]: `hamiltonian`, `hamiltonian_dual` and the open-loop
 //!   Hamiltonian at the control law agree;
 //! - [`function_gradients`]: every boundary and switching function's value,
-//!   gradient and partial derivative in the independent variable against duals.
+//!   gradient and partial derivative in the independent variable against duals;
+//! - [`function_param_gradients`]: every function's `function_param_gradient`
+//!   against the dual derivative of `function_dual` with respect to `p`.
 //!
 //! A failure is a [`Mismatch`] naming the model, the check, the entry (by the
 //! model's slot names) and both values.
@@ -305,13 +307,88 @@ pub fn function_gradients<M: DualModel>(model: &M, ranges: &Ranges) -> Result<()
     Ok(())
 }
 
-/// Runs every check, returning the first failure.
+/// Checks every declared function's gradient in `p` (`function_param_gradient`)
+/// against the dual derivative of `function_dual` in each parameter slot.
+///
+/// A model that returns `false` (does not provide the gradient) for a function
+/// fails this check: call it for models that claim the gradient, as the
+/// generated checks do; [`all`] skips it for models that provide none.
+pub fn function_param_gradients<M: DualModel>(model: &M, ranges: &Ranges) -> Result<(), Mismatch> {
+    let (n, np) = (model.dim(), model.n_params());
+    let porder = model.param_order();
+    let mut grad = vec![0.0; np];
+    let mut gy = vec![0.0; n];
+    let check = "function parameter gradients";
+    for point in sample_points(model, ranges, POINTS, SEED) {
+        let t = Dual64::from_re(point.t);
+        let y = lift(&point.y);
+        for (k, info) in model.functions().iter().enumerate() {
+            let dual_grad: Vec<f64> = (0..np)
+                .map(|j| {
+                    let mut p = lift(&point.p);
+                    p[j] = p[j].derivative();
+                    model.function_dual(k, t, &y, &p).eps
+                })
+                .collect();
+            // NaN marks entries the model did not write.
+            grad.fill(f64::NAN);
+            if !model.function_param_gradient(k, point.t, &point.y, &point.p, &mut grad) {
+                return Err(Mismatch {
+                    model: model.name(),
+                    check,
+                    entry: format!(
+                        "d {} / d p (function_param_gradient returned false)",
+                        info.name
+                    ),
+                    value: f64::NAN,
+                    expected: dual_grad.first().copied().unwrap_or(0.0),
+                    point: point.label.clone(),
+                });
+            }
+            // The same scale as `function_gradients`: a parameter entry that is
+            // zero in closed form is judged against the whole gradient.
+            let dt = model.function_gradient(k, point.t, &point.y, &point.p, &mut gy);
+            let s = scale(&dual_grad).max(scale(&gy)).max(dt.abs());
+            for j in 0..np {
+                compare::entry(
+                    model,
+                    check,
+                    &point,
+                    || format!("d {} / d {}", info.name, porder[j]),
+                    grad[j],
+                    dual_grad[j],
+                    s,
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether `model` provides `function_param_gradient` (asked for every declared
+/// function at one sample point).
+fn provides_param_gradients<M: DualModel>(model: &M, ranges: &Ranges) -> bool {
+    let mut grad = vec![0.0; model.n_params()];
+    let Some(point) = sample_points(model, ranges, 1, SEED).into_iter().next() else {
+        return false;
+    };
+    !model.functions().is_empty()
+        && (0..model.functions().len())
+            .all(|k| model.function_param_gradient(k, point.t, &point.y, &point.p, &mut grad))
+}
+
+/// Runs every check, returning the first failure (the parameter gradients of
+/// the functions only when the model provides them).
 pub fn all<M: DualModel>(model: &M, ranges: &Ranges) -> Result<(), Mismatch> {
     jacobian(model, ranges)?;
     param_jacobian(model, ranges)?;
     rhs_is_symplectic_gradient(model, ranges)?;
     hamiltonian(model, ranges)?;
-    function_gradients(model, ranges)
+    function_gradients(model, ranges)?;
+    if provides_param_gradients(model, ranges) {
+        function_param_gradients(model, ranges)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

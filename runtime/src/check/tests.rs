@@ -15,10 +15,15 @@ enum Bug {
     ParamJacobian,
     Hamiltonian,
     FunctionTimeDerivative,
+    /// `d energy / d k` written as `2 x^2` instead of `x^2`.
+    FunctionParamGradient,
+    /// `function_param_gradient` left at the trait's default (`false`).
+    NoParamGradient,
 }
 
 /// A controlled oscillator: H = lam_x v + lam_v (-k x + u) - u^2/2, u = lam_v,
 /// so x' = v, v' = -k x + lam_v, lam_x' = k lam_v, lam_v' = -lam_x.
+/// Functions: energy = k x^2 + v^2 (depends on the parameter), late = lam_v - t.
 struct Oscillator(Bug);
 
 const STATES: &[StateInfo] = &[
@@ -134,10 +139,10 @@ impl Model for Oscillator {
     fn function(&self, k: usize, t: f64, y: &[f64], p: &[f64]) -> f64 {
         self.function_dual(k, t, y, p)
     }
-    fn function_gradient(&self, k: usize, _t: f64, y: &[f64], _p: &[f64], grad: &mut [f64]) -> f64 {
+    fn function_gradient(&self, k: usize, _t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64 {
         grad.fill(0.0);
         if k == 0 {
-            grad[0] = 2.0 * y[0];
+            grad[0] = 2.0 * p[0] * y[0];
             grad[1] = 2.0 * y[1];
             0.0
         } else {
@@ -148,6 +153,25 @@ impl Model for Oscillator {
                 -1.0
             }
         }
+    }
+    fn function_param_gradient(
+        &self,
+        k: usize,
+        _t: f64,
+        y: &[f64],
+        _p: &[f64],
+        grad: &mut [f64],
+    ) -> bool {
+        if self.0 == Bug::NoParamGradient {
+            return false;
+        }
+        let factor = if self.0 == Bug::FunctionParamGradient {
+            2.0
+        } else {
+            1.0
+        };
+        grad[0] = if k == 0 { factor * y[0] * y[0] } else { 0.0 };
+        true
     }
 }
 
@@ -180,10 +204,10 @@ impl DualModel for Oscillator {
         k: usize,
         t: D,
         y: &[D],
-        _p: &[D],
+        p: &[D],
     ) -> D {
         if k == 0 {
-            y[0] * y[0] + y[1] * y[1]
+            p[0] * y[0] * y[0] + y[1] * y[1]
         } else {
             y[3] - t
         }
@@ -234,6 +258,28 @@ fn other_mistakes_are_caught_by_their_check() {
     let e = function_gradients(&Oscillator(Bug::FunctionTimeDerivative), &RANGES).unwrap_err();
     assert_eq!(e.entry, "d late / d t");
     assert_eq!((e.value, e.expected), (1.0, -1.0));
+}
+
+#[test]
+fn a_wrong_parameter_gradient_of_a_function_is_named() {
+    let e = function_param_gradients(&Oscillator(Bug::FunctionParamGradient), &RANGES).unwrap_err();
+    assert_eq!(e.model, "oscillator");
+    assert_eq!(e.check, "function parameter gradients");
+    assert_eq!(e.entry, "d energy / d k");
+    // 2 x^2 against x^2, at a sample point where x != 0.
+    assert!(e.expected > 0.0 && (e.value - 2.0 * e.expected).abs() < 1e-12 * e.value);
+    // The other checks do not see it (the y-gradient and value are right), and
+    // `all` does, since the model claims to provide the gradient.
+    function_gradients(&Oscillator(Bug::FunctionParamGradient), &RANGES).unwrap();
+    let e = all(&Oscillator(Bug::FunctionParamGradient), &RANGES).unwrap_err();
+    assert_eq!(e.entry, "d energy / d k");
+}
+
+#[test]
+fn a_missing_parameter_gradient_fails_its_check_but_not_all() {
+    let e = function_param_gradients(&Oscillator(Bug::NoParamGradient), &RANGES).unwrap_err();
+    assert!(e.entry.contains("returned false"), "{e}");
+    all(&Oscillator(Bug::NoParamGradient), &RANGES).unwrap();
 }
 
 #[test]

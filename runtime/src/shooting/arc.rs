@@ -16,6 +16,11 @@ pub trait EventFunction: Send + Sync {
     fn value(&self, t: f64, y: &[f64], p: &[f64]) -> f64;
     /// Writes `dg/dy` into `grad` (all `y.len()` entries) and returns `dg/dt`.
     fn gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64;
+    /// Writes `dg/dp` into `grad` (all `p.len()` entries) and returns `true`, or
+    /// returns `false` (the default) to have it differenced.
+    fn param_gradient(&self, _t: f64, _y: &[f64], _p: &[f64], _grad: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// An [`EventFunction`] from two closures: the value `g(t, y, p)` and the
@@ -64,6 +69,22 @@ impl Surface<'_> {
         match self {
             Surface::Function(k) => model.function_gradient(*k, t, y, p, grad),
             Surface::Custom(g) => g.gradient(t, y, p, grad),
+        }
+    }
+
+    /// `dg/dp` into `grad` if the surface provides it (see
+    /// [`Model::function_param_gradient`]).
+    pub(crate) fn param_gradient(
+        &self,
+        model: &dyn Model,
+        t: f64,
+        y: &[f64],
+        p: &[f64],
+        grad: &mut [f64],
+    ) -> bool {
+        match self {
+            Surface::Function(k) => model.function_param_gradient(*k, t, y, p, grad),
+            Surface::Custom(g) => g.param_gradient(t, y, p, grad),
         }
     }
 }

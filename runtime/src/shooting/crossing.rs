@@ -72,16 +72,24 @@ pub(crate) fn end_time(
                 let dg: f64 = (0..n).map(|r| grad[r] * s[r * k + c]).sum();
                 *d = -dg / g_dot;
             }
-            // An unknown parameter moves the surface itself. Model functions
-            // carry no parameter gradient, so that term is differenced.
+            // An unknown parameter moves the surface itself: the exact `dg/dp`
+            // when the surface provides it, else a central difference of `g`.
+            let mut g_p = vec![0.0; p.len()];
+            let exact = !arc.param_unknowns.is_empty()
+                && surface.param_gradient(arc.model, t, y, p, &mut g_p);
             for &(slot, j) in &arc.param_unknowns {
-                let h = 1e-6 * p[slot].abs().max(1.0);
-                let mut q = p.to_vec();
-                q[slot] = p[slot] + h;
-                let gp = surface.value(arc.model, t, y, &q);
-                q[slot] = p[slot] - h;
-                let gm = surface.value(arc.model, t, y, &q);
-                dt[j] -= (gp - gm) / (2.0 * h) / g_dot;
+                let dg_dp = if exact {
+                    g_p[slot]
+                } else {
+                    let h = 1e-6 * p[slot].abs().max(1.0);
+                    let mut q = p.to_vec();
+                    q[slot] = p[slot] + h;
+                    let gp = surface.value(arc.model, t, y, &q);
+                    q[slot] = p[slot] - h;
+                    let gm = surface.value(arc.model, t, y, &q);
+                    (gp - gm) / (2.0 * h)
+                };
+                dt[j] -= dg_dp / g_dot;
             }
         }
     }

@@ -51,9 +51,10 @@
 //!
 //! `Dt_e = -(dg/dy . S(t_e)) / g'`, with `g' = dg/dt + dg/dy . F^-`
 //!
-//! (plus `-(dg/dp dp/dz) / g'` when a parameter of the arc is an unknown; model
-//! functions carry no parameter gradient, so that one term is a central
-//! difference of `g` in `p`). A grazing crossing (`g'` zero to rounding) is
+//! (plus `-(dg/dp dp/dz) / g'` when a parameter of the arc is an unknown; `dg/dp`
+//! is the exact [`Model::function_param_gradient`](crate::Model::function_param_gradient)
+//! of generated models, or [`EventFunction::param_gradient`], and a central
+//! difference of `g` in `p` only when the surface provides none). A grazing crossing (`g'` zero to rounding) is
 //! [`ShootingError::TangentialEvent`].
 //!
 //! A junction `y+ = J(t, y-, z)` maps that to `Dy+ = J_y Dy_e + J_t Dt_e + J_z`,
