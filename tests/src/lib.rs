@@ -3,6 +3,7 @@
 /// Hand-written reference implementations of the papers' printed equations.
 pub mod de_veubeke;
 pub mod point;
+pub mod polar_cartesian;
 pub mod tm_x67886;
 pub mod tn_d5117;
 pub mod vec3;
