@@ -103,16 +103,12 @@ pub fn planar_to_polar(c: &Planar8) -> Polar8 {
 /// row-major 8 x 8, by forward-mode dual numbers (exact to rounding).
 pub fn polar_to_planar_jacobian(q: &Polar8) -> [[f64; 8]; 8] {
     use num_dual::Dual64;
-    let mut t = [[0.0; 8]; 8];
-    for j in 0..8 {
+    let columns: [[f64; 8]; 8] = std::array::from_fn(|j| {
         let seeded: [Dual64; 8] =
             std::array::from_fn(|i| Dual64::new(q[i], if i == j { 1.0 } else { 0.0 }));
-        let out = polar_to_planar(&seeded);
-        for i in 0..8 {
-            t[i][j] = out[i].eps;
-        }
-    }
-    t
+        polar_to_planar(&seeded).map(|d| d.eps)
+    });
+    std::array::from_fn(|i| std::array::from_fn(|j| columns[j][i]))
 }
 
 /// A 3 x 3 rotation, row-major.

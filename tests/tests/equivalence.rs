@@ -333,14 +333,37 @@ fn a_sign_slip_in_lambda_theta_does_not_agree() {
     assert!(d > WRONG, "a wrong Lambda_theta went unnoticed: {d:e}");
 }
 
-/// Slots of `polar_mass` with a Cartesian image, and their planar images in
-/// `launch_singular_free` (x, y of r, v, mu, lambda).
+/// Slots of `polar_mass` with a Cartesian image (all but `m`, `lam_m`).
 const POLAR_SLOTS: [usize; 8] = [0, 1, 2, 3, 5, 6, 7, 8];
-const CART_SLOTS: [usize; 8] = [0, 1, 3, 4, 6, 7, 9, 10];
 
-/// `Phi_cart(t1) T(t0)` and `T(ta) Phi_polar(t1)` (8 x 8, row-major) with
-/// `ta` = t1 (correct) or t0 (`wrong_end`).
-fn stm_pair(y0: &[f64; 10], wrong_end: bool) -> ([[f64; 8]; 8], [[f64; 8]; 8]) {
+/// Row-major matrix product of `a` (`n x k`) and `b` (`k x m`).
+fn mul(a: &[Vec<f64>], b: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    a.iter()
+        .map(|row| {
+            (0..b[0].len())
+                .map(|j| row.iter().zip(b).map(|(x, bk)| x * bk[j]).sum())
+                .collect()
+        })
+        .collect()
+}
+
+/// `E(Q) T(y)`: the Jacobian of polar (8 slots) -> 3D Cartesian (12 slots)
+/// in the plane rotated by `q`, row-major 12 x 8.
+fn transformation_jacobian(y: &[f64; 10], q: &Rotation) -> Vec<Vec<f64>> {
+    let t = pc::polar_to_planar_jacobian(&pc::without_mass(y));
+    // The embedding is linear: column j of E T is embed(column j of T).
+    let columns: Vec<[f64; 12]> = (0..8)
+        .map(|j| pc::embed(&std::array::from_fn(|i| t[i][j]), q))
+        .collect();
+    (0..12)
+        .map(|i| columns.iter().map(|c| c[i]).collect())
+        .collect()
+}
+
+/// `Phi_cart(t1) E T(t0)` and `E T(ta) Phi_polar(t1)` (12 x 8) with `ta` = t1
+/// (correct) or t0 (`wrong_end`). The full 12 x 12 Cartesian STM is used, so
+/// the out-of-plane rows (zero for in-plane variations) are compared too.
+fn stm_pair(y0: &[f64; 10], q: &Rotation, wrong_end: bool) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let mut polar = Propagator::new(&PolarMass, &[GM, THRUST, MDOT], options()).unwrap();
     let mut yp = *y0;
     let mut phi_p = vec![0.0; 100];
@@ -349,25 +372,26 @@ fn stm_pair(y0: &[f64; 10], wrong_end: bool) -> ([[f64; 8]; 8], [[f64; 8]; 8]) {
         .unwrap();
     let mut cart =
         Propagator::with_inputs(&LaunchSingularFree, &[GM, 0.0], accel(y0[4]), options()).unwrap();
-    let mut yc = pc::embed(&pc::polar_to_planar(&pc::without_mass(y0)), &IDENTITY);
+    let mut yc = pc::embed(&pc::polar_to_planar(&pc::without_mass(y0)), q);
     let mut phi_c = vec![0.0; 144];
     cart.propagate_stm(0.0, TF, &mut yc, &mut phi_c, &mut [])
         .unwrap();
     // The mass is not perturbed (a(t) is fixed) and lam_m feeds back into
     // nothing, so the 8 x 8 block of the polar STM is the reduced system's.
-    let sub = |phi: &[f64], n: usize, slots: &[usize; 8]| -> [[f64; 8]; 8] {
-        std::array::from_fn(|i| std::array::from_fn(|j| phi[slots[j] * n + slots[i]]))
-    };
-    let (pp, cc) = (sub(&phi_p, 10, &POLAR_SLOTS), sub(&phi_c, 12, &CART_SLOTS));
-    let t0 = pc::polar_to_planar_jacobian(&pc::without_mass(y0));
-    let t1 = pc::polar_to_planar_jacobian(&pc::without_mass(if wrong_end { y0 } else { &yp }));
-    let mul = |a: &[[f64; 8]; 8], b: &[[f64; 8]; 8]| -> [[f64; 8]; 8] {
-        std::array::from_fn(|i| std::array::from_fn(|j| (0..8).map(|k| a[i][k] * b[k][j]).sum()))
-    };
+    let pp: Vec<Vec<f64>> = POLAR_SLOTS
+        .iter()
+        .map(|&i| POLAR_SLOTS.iter().map(|&j| phi_p[j * 10 + i]).collect())
+        .collect();
+    let cc: Vec<Vec<f64>> = (0..12)
+        .map(|i| (0..12).map(|j| phi_c[j * 12 + i]).collect())
+        .collect();
+    let t0 = transformation_jacobian(y0, q);
+    let t1 = transformation_jacobian(if wrong_end { y0 } else { &yp }, q);
     (mul(&cc, &t0), mul(&t1, &pp))
 }
 
-fn matrix_rel_diff(a: &[[f64; 8]; 8], b: &[[f64; 8]; 8]) -> f64 {
+/// Largest entry of `a - b` relative to the largest entry of `b`.
+fn matrix_rel_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     let scale = b.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
     a.iter()
         .flatten()
@@ -378,17 +402,26 @@ fn matrix_rel_diff(a: &[[f64; 8]; 8], b: &[[f64; 8]; 8]) -> f64 {
 
 #[test]
 fn state_transition_matrices_agree_through_the_jacobian_of_the_transformation() {
-    for (label, y0) in [("Bryson-Ho costates", BRYSON_HO), ("generic", GENERIC)] {
-        let (lhs, rhs) = stm_pair(&y0, false);
-        let d = matrix_rel_diff(&lhs, &rhs);
-        println!("STM, {label}: largest difference of Phi_cart T(t0) - T(t1) Phi_polar {d:.2e} (of the largest entry)");
-        assert!(d <= REL, "{label}: STMs differ by {d:e}");
-        let (lhs, rhs) = stm_pair(&y0, true);
-        let d = matrix_rel_diff(&lhs, &rhs);
-        println!("STM, {label}, T(t0) at both ends: {d:.2e}");
-        assert!(
-            d > WRONG,
-            "{label}: the wrong end point went unnoticed: {d:e}"
-        );
+    let planes = [
+        ("z = 0", IDENTITY),
+        ("inclined", pc::orbit_plane(0.9, -2.1)),
+    ];
+    for (plane, q) in planes {
+        for (label, y0) in [("Bryson-Ho costates", BRYSON_HO), ("generic", GENERIC)] {
+            let (lhs, rhs) = stm_pair(&y0, &q, false);
+            let d = matrix_rel_diff(&lhs, &rhs);
+            println!(
+                "STM, {plane}, {label}: Phi_cart E T(t0) - E T(t1) Phi_polar \
+                 {d:.2e} of the largest entry"
+            );
+            assert!(d <= REL, "{plane}, {label}: STMs differ by {d:e}");
+            let (lhs, rhs) = stm_pair(&y0, &q, true);
+            let d = matrix_rel_diff(&lhs, &rhs);
+            println!("STM, {plane}, {label}, T(t0) at both ends: {d:.2e}");
+            assert!(
+                d > WRONG,
+                "{plane}, {label}: the wrong end went unnoticed: {d:e}"
+            );
+        }
     }
 }
