@@ -24,7 +24,12 @@
 //!    there is `M = -mu lam_mu / c` ((4.3) as derived, see paper_errata.md).
 //! 3. **Variational equivalence.** For a point transformation at equal
 //!    independent variable, `Phi_cart(t1) T(t0) = T(t1) Phi_polar(t1)`, `T` the
-//!    Jacobian of the transformation (taken with dual numbers).
+//!    Jacobian of the transformation (taken with dual numbers), in both
+//!    planes with the full 12 x 12 Cartesian STM. Across de Veubeke's change
+//!    of independent variable the polar STM is first carried to the surface
+//!    `c ln mu = Phi1` (the crossing time moves with `mu0`) and the start
+//!    variation is taken at fixed `Phi0`; then
+//!    `Phi_orbital dz0 = J(y1) (Phi_polar + f dt) + e_t dt`.
 //!
 //! Each comparison is paired with a test that the same comparison rejects a
 //! plausible wrong mapping (costates rotated like vectors; the sign of
@@ -424,4 +429,103 @@ fn state_transition_matrices_agree_through_the_jacobian_of_the_transformation() 
             );
         }
     }
+}
+
+/// `Phi_orbital(Phi1, Phi0) dz0` against the image of the polar variations
+/// at the surface `c ln mu = Phi1` (10 x 10, one column per polar direction).
+///
+/// `J` is the Jacobian of the map (1.1)-(1.8) at fixed `t` (central
+/// differences). `mu` evolves on its own (`mu' = a mu^2/c`), so only a
+/// variation of `mu0` moves the crossing time, by `dt = -dmu / mu'` (the
+/// variation of a point on a moving end, cf. TN D-5117 (B12)): at the end the
+/// image is `J(y1) (Phi_polar + f dt) + e_t dt` (`f` the polar rate, `e_t` the
+/// orbital `t` slot). At the start the same variation moves `Phi0` by
+/// `c dmu0 / mu0`; the orbital variation at fixed `Phi0` is
+/// `dz0 = J(y0) dy0 - z'(Phi0) c dmu0 / mu0`. `surface = false` leaves out
+/// both corrections (comparing at equal `t` instead of equal `Phi`), which
+/// must fail in the `mu0` column.
+fn veubeke_stm_pair(target: f64, surface: bool) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    use costate_runtime::variational::central_differences;
+    let map_jacobian = |t: f64, y: &[f64; 10]| -> Vec<Vec<f64>> {
+        let mut jac = vec![0.0; 100];
+        central_differences(
+            |x: &[f64], out: &mut [f64]| {
+                out.copy_from_slice(&canonical(t, x).1);
+                Ok::<(), ()>(())
+            },
+            y,
+            10,
+            1e-5,
+            &mut jac,
+        )
+        .unwrap();
+        (0..10)
+            .map(|i| (0..10).map(|j| jac[j * 10 + i]).collect())
+            .collect()
+    };
+    let mut polar = Propagator::new(&PolarVeubeke, &[A, C, 1.0], options()).unwrap();
+    let mut y1 = VEUBEKE;
+    let mut phi_p = vec![0.0; 100];
+    let mut events = [Event::new(move |_t, z: &[f64]| C * z[4].ln() - target).rising()];
+    let out = polar
+        .propagate_stm(0.0, 100.0, &mut y1, &mut phi_p, &mut events)
+        .unwrap();
+    assert_eq!(out.stop, Stop::Event { index: 0 });
+    let t1 = out.t;
+    let mut f = [0.0; 10];
+    polar.rhs(t1, &y1, &mut f);
+
+    let (phi0, start) = canonical(0.0, &VEUBEKE);
+    let mut orbital = Propagator::new(&OrbitalVeubeke, &[A, C], options()).unwrap();
+    let mut z: [f64; 10] = start.try_into().unwrap();
+    let mut phi_o = vec![0.0; 100];
+    orbital
+        .propagate_stm(phi0, target, &mut z, &mut phi_o, &mut [])
+        .unwrap();
+
+    let columns: Vec<usize> = (0..10).collect();
+    let mut j0 = map_jacobian(0.0, &VEUBEKE);
+    let j1 = map_jacobian(t1, &y1);
+    let po: Vec<Vec<f64>> = (0..10)
+        .map(|i| (0..10).map(|j| phi_o[j * 10 + i]).collect())
+        .collect();
+    if surface {
+        let mut zdot = [0.0; 10];
+        orbital.rhs(phi0, &canonical(0.0, &VEUBEKE).1, &mut zdot);
+        for (row, zd) in j0.iter_mut().zip(zdot) {
+            row[4] -= zd * C / VEUBEKE[4];
+        }
+    }
+    let lhs = mul(&po, &j0);
+    // Polar variations at the surface: Phi dy0 + f dt, dt = -(Phi dy0)_mu / mu'.
+    let dt: Vec<f64> = columns.iter().map(|&j| -phi_p[j * 10 + 4] / f[4]).collect();
+    let at_surface: Vec<Vec<f64>> = (0..10)
+        .map(|i| {
+            columns
+                .iter()
+                .zip(&dt)
+                .map(|(&j, d)| phi_p[j * 10 + i] + if surface { f[i] * d } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    let mut rhs = mul(&j1, &at_surface);
+    if surface {
+        for (x, d) in rhs[0].iter_mut().zip(&dt) {
+            *x += d;
+        }
+    }
+    (lhs, rhs)
+}
+
+#[test]
+fn veubeke_state_transition_matrices_agree_across_the_change_of_independent_variable() {
+    let target = C * VEUBEKE[4].ln() + 0.15;
+    let (lhs, rhs) = veubeke_stm_pair(target, true);
+    let d = matrix_rel_diff(&lhs, &rhs);
+    println!("de Veubeke STM: Phi_orb dz0 vs J(y1) (Phi_polar + f dt) + e_t dt: {d:.2e}");
+    assert!(d <= 1e-8, "de Veubeke STMs differ by {d:e}");
+    let (lhs, rhs) = veubeke_stm_pair(target, false);
+    let d = matrix_rel_diff(&lhs, &rhs);
+    println!("de Veubeke STM at equal t instead of equal Phi: {d:.2e}");
+    assert!(d > WRONG, "comparing at equal t went unnoticed: {d:e}");
 }
