@@ -266,6 +266,16 @@ impl Graph {
         id
     }
 
+    /// Whether `node` is already interned.
+    pub(crate) fn index_has(&self, node: &Node) -> bool {
+        self.index.contains_key(node)
+    }
+
+    /// The id of `node` if it is already interned.
+    pub(crate) fn index_get(&self, node: &Node) -> Option<ExprId> {
+        self.index.get(node).copied()
+    }
+
     /// The node behind `e`.
     pub fn node(&self, e: ExprId) -> Node {
         self.nodes[e.index()]

@@ -43,6 +43,11 @@ fn rule(name: &str, build: impl Fn(&mut R) -> (ExprId, ExprId)) {
     let (lhs, expected) = build(&mut r);
     let got = r.g.simplify(lhs);
     assert_eq!(
+        r.g.simplify(got),
+        got,
+        "rule {name}: the result is not a fixed point"
+    );
+    assert_eq!(
         got,
         expected,
         "rule {name}: got {:?}, want {:?}",
@@ -271,9 +276,10 @@ fn powers_of_one_base_merge() {
     rule("x / x (extends the domain at 0)", |r| {
         (r.bin(Op2::Div, r.x, r.x), r.c(1.0))
     });
-    rule("x / x^3", |r| {
+    rule("x / x^3 = 1 / x^2", |r| {
         let p = r.powi(r.x, 3);
-        let want = r.powi(r.x, -2);
+        let (one, x2) = (r.c(1.0), r.powi(r.x, 2));
+        let want = r.bin(Op2::Div, one, x2);
         (r.bin(Op2::Div, r.x, p), want)
     });
 }
@@ -325,9 +331,10 @@ fn real_powers_with_special_exponents() {
         let want = r.powi(r.x, 3);
         (r.bin(Op2::Powf, r.x, c), want)
     });
-    rule("x^-2.0", |r| {
+    rule("x^-2.0 = 1 / x^2", |r| {
         let c = r.c(-2.0);
-        let want = r.powi(r.x, -2);
+        let (one, x2) = (r.c(1.0), r.powi(r.x, 2));
+        let want = r.bin(Op2::Div, one, x2);
         (r.bin(Op2::Powf, r.x, c), want)
     });
     rule("x^0.5", |r| {
@@ -448,4 +455,133 @@ fn hash_consing_shares_identical_expressions() {
     // -0.0 and 0.0 are one constant; so are all NaNs
     assert_eq!(r.g.constant(-0.0), r.g.constant(0.0));
     assert_eq!(r.g.constant(f64::NAN), r.g.constant(-f64::NAN));
+}
+
+/// Products and quotients: one coefficient, merged bases, `c * num / den`.
+#[test]
+fn products_merge_equal_bases_across_quotients() {
+    rule("x / y / y = x / y^2", |r| {
+        let q = r.bin(Op2::Div, r.x, r.y);
+        let y2 = r.powi(r.y, 2);
+        (r.bin(Op2::Div, q, r.y), r.bin(Op2::Div, r.x, y2))
+    });
+    rule("(2 y) / y^2 = 2 / y (extends at y = 0)", |r| {
+        let two = r.c(2.0);
+        let t = r.bin(Op2::Mul, two, r.y);
+        let y2 = r.powi(r.y, 2);
+        (r.bin(Op2::Div, t, y2), r.bin(Op2::Div, two, r.y))
+    });
+    rule("(x / y^2) (2 y) / y^2 = 2 x / y^3", |r| {
+        let (two, y2) = (r.c(2.0), r.powi(r.y, 2));
+        let a = r.bin(Op2::Div, r.x, y2);
+        let b = r.bin(Op2::Mul, two, r.y);
+        let ab = r.bin(Op2::Mul, a, b);
+        let num = r.bin(Op2::Mul, two, r.x);
+        let y3 = r.powi(r.y, 3);
+        (r.bin(Op2::Div, ab, y2), r.bin(Op2::Div, num, y3))
+    });
+    rule("x x^-1 = 1 (extends at x = 0)", |r| {
+        let p = r.powi(r.x, -1);
+        (r.bin(Op2::Mul, r.x, p), r.c(1.0))
+    });
+    rule("x^-2 = 1 / x^2", |r| {
+        let (one, x2) = (r.c(1.0), r.powi(r.x, 2));
+        let want = r.bin(Op2::Div, one, x2);
+        (r.powi(r.x, -2), want)
+    });
+    rule("(x / 2) 4 = 2 x", |r| {
+        let (two, four) = (r.c(2.0), r.c(4.0));
+        let h = r.bin(Op2::Div, r.x, two);
+        (r.bin(Op2::Mul, h, four), r.bin(Op2::Mul, two, r.x))
+    });
+    rule("(x / 4) 2 = x / 2", |r| {
+        let (two, four) = (r.c(2.0), r.c(4.0));
+        let h = r.bin(Op2::Div, r.x, four);
+        (r.bin(Op2::Mul, h, two), r.bin(Op2::Div, r.x, two))
+    });
+    rule("(x y) (x / y) = x^2 (extends at y = 0)", |r| {
+        let (p, q) = (r.bin(Op2::Mul, r.x, r.y), r.bin(Op2::Div, r.x, r.y));
+        (r.bin(Op2::Mul, p, q), r.powi(r.x, 2))
+    });
+}
+
+#[test]
+fn negated_products_flip_a_difference() {
+    rule("-(x (x - y)) = x (y - x)", |r| {
+        let d = r.bin(Op2::Sub, r.x, r.y);
+        let p = r.bin(Op2::Mul, r.x, d);
+        let flipped = r.bin(Op2::Sub, r.y, r.x);
+        (r.neg(p), r.bin(Op2::Mul, r.x, flipped))
+    });
+}
+
+#[test]
+fn sums_collect_like_terms_and_move_signs() {
+    rule("2 x y + 3 x y = 5 x y", |r| {
+        let (two, three, five) = (r.c(2.0), r.c(3.0), r.c(5.0));
+        let xy = r.bin(Op2::Mul, r.x, r.y);
+        let (a, b) = (r.bin(Op2::Mul, two, xy), r.bin(Op2::Mul, three, xy));
+        let want = {
+            let f = r.bin(Op2::Mul, five, r.x);
+            r.bin(Op2::Mul, f, r.y)
+        };
+        (r.bin(Op2::Add, a, b), want)
+    });
+    rule("x y - 2 x y = -(x y)", |r| {
+        let two = r.c(2.0);
+        let xy = r.bin(Op2::Mul, r.x, r.y);
+        let b = r.bin(Op2::Mul, two, xy);
+        (r.bin(Op2::Sub, xy, b), r.neg(xy))
+    });
+    rule("x + (-2) y = x - 2 y", |r| {
+        let (m2, two) = (r.c(-2.0), r.c(2.0));
+        let b = r.bin(Op2::Mul, m2, r.y);
+        let want = {
+            let t = r.bin(Op2::Mul, two, r.y);
+            r.bin(Op2::Sub, r.x, t)
+        };
+        (r.bin(Op2::Add, r.x, b), want)
+    });
+    rule("x - (-2) y = x + 2 y", |r| {
+        let (m2, two) = (r.c(-2.0), r.c(2.0));
+        let b = r.bin(Op2::Mul, m2, r.y);
+        let want = {
+            let t = r.bin(Op2::Mul, two, r.y);
+            r.bin(Op2::Add, r.x, t)
+        };
+        (r.bin(Op2::Sub, r.x, b), want)
+    });
+    rule("-((x - y) + x y) = (y - x) - x y", |r| {
+        let d = r.bin(Op2::Sub, r.x, r.y);
+        let xy = r.bin(Op2::Mul, r.x, r.y);
+        let s = r.bin(Op2::Add, d, xy);
+        let want = {
+            let f = r.bin(Op2::Sub, r.y, r.x);
+            r.bin(Op2::Sub, f, xy)
+        };
+        (r.neg(s), want)
+    });
+}
+
+#[test]
+fn products_that_simplify_are_one_node_in_any_order() {
+    let mut r = R::new();
+    let (two, three) = (r.c(2.0), r.c(3.0));
+    let (tx, ty) = (r.g.mul(two, r.x), r.g.mul(three, r.y));
+    let a = r.g.mul(tx, ty);
+    let six = r.g.constant(6.0);
+    assert_eq!(a, r.g.mul(ty, tx), "(2 x)(3 y) and (3 y)(2 x) are one node");
+    let xy = r.g.mul(r.y, r.x);
+    let (b, twelve) = (r.g.mul(xy, six), r.g.constant(12.0));
+    let b = r.g.mul(b, two);
+    let want = {
+        let tx = r.bin(Op2::Mul, twelve, r.x);
+        r.bin(Op2::Mul, tx, r.y)
+    };
+    assert_eq!(b, want, "(6 (x y)) 2 = 12 x y");
+    let want = {
+        let sx = r.bin(Op2::Mul, six, r.x);
+        r.bin(Op2::Mul, sx, r.y)
+    };
+    assert_eq!(a, want, "written 6 * x * y");
 }
