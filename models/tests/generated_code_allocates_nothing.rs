@@ -48,11 +48,14 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         let mut u = vec![0.0; m.n_controls()];
         let mut grad = vec![0.0; n];
         let mut pgrad = vec![0.0; np];
+        let s: Vec<f64> = (0..n * 4).map(|i| 0.1 * i as f64 - 1.0).collect();
+        let mut ds = vec![0.0; n * 4];
         let before = allocations();
         m.rhs(0.3, &y, &p, &mut dy);
         m.jacobian(0.3, &y, &p, &mut jac);
         m.rhs_and_jacobian(0.3, &y, &p, &mut dy, &mut jac);
         m.param_jacobian(0.3, &y, &p, &mut pjac);
+        m.jacobian_times(0.3, &y, &p, &s, 4, &mut dy, &mut ds, &mut jac);
         let h = m.hamiltonian(0.3, &y, &p);
         m.control_values(0.3, &y, &p, &mut u);
         let mut sum = h;
@@ -66,7 +69,7 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         assert_eq!(after - before, 0, "model `{}` allocated", m.name());
         // The calls did something (and cannot be optimized away).
         assert!(
-            dy.iter().chain(&jac).any(|v| *v != 0.0),
+            dy.iter().chain(&jac).chain(&ds).any(|v| *v != 0.0),
             "model `{}`",
             m.name()
         );

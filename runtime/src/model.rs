@@ -217,6 +217,46 @@ pub trait Model: Send + Sync {
         }
         None
     }
+
+    /// Right-hand side (into `dy`) and the Jacobian applied to `cols`
+    /// directions: `ds_c = J(t, y, p) s_c` with `s` and `ds` holding
+    /// `dim * cols` scalars column by column (the variational equations
+    /// `S' = J S`). `jac` (`dim * dim`) is scratch and holds nothing useful
+    /// afterwards. The default forms the dense Jacobian with
+    /// [`Model::rhs_and_jacobian`] and multiplies; generated models multiply
+    /// by the structurally nonzero entries only and leave `jac` untouched.
+    #[allow(clippy::too_many_arguments)]
+    fn jacobian_times(
+        &self,
+        t: f64,
+        y: &[f64],
+        p: &[f64],
+        s: &[f64],
+        cols: usize,
+        dy: &mut [f64],
+        ds: &mut [f64],
+        jac: &mut [f64],
+    ) {
+        let dim = y.len();
+        self.rhs_and_jacobian(t, y, p, dy, jac);
+        let (s, ds) = (&s[..dim * cols], &mut ds[..dim * cols]);
+        for (sc, dsc) in s.chunks_exact(dim).zip(ds.chunks_exact_mut(dim)) {
+            for (row, d) in jac.chunks_exact(dim).zip(dsc.iter_mut()) {
+                // Four partial sums: a sequential sum fixes the order of the
+                // additions, so it cannot be vectorized.
+                let mut acc = [0.0_f64; 4];
+                let (rows4, sc4) = (row.chunks_exact(4), sc.chunks_exact(4));
+                let (row_tail, sc_tail) = (rows4.remainder(), sc4.remainder());
+                for (a, b) in rows4.zip(sc4) {
+                    for k in 0..4 {
+                        acc[k] += a[k] * b[k];
+                    }
+                }
+                let tail: f64 = row_tail.iter().zip(sc_tail).map(|(a, b)| a * b).sum();
+                *d = (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail;
+            }
+        }
+    }
 }
 
 /// The same model evaluated with any dual-number type: what the generated checks

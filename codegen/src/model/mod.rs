@@ -24,6 +24,7 @@ pub mod derive;
 mod display;
 pub mod emit;
 pub mod error;
+mod jacobian_product;
 pub mod lower;
 mod shapes;
 pub mod spec;

@@ -31,24 +31,19 @@ impl<M: Model + ?Sized, I: Inputs + ?Sized> OdeSystem for VariationalSystem<'_, 
             self.model.rhs(t, y, self.p, dy);
             return;
         }
-        self.model.rhs_and_jacobian(t, y, self.p, dy, self.jac);
+        self.model
+            .jacobian_times(t, y, self.p, s, self.cols, dy, ds, self.jac);
         let n_dir = self.cols - self.param_cols.len();
-        if !self.param_cols.is_empty() {
-            self.model.param_jacobian(t, y, self.p, self.pjac);
+        if self.param_cols.is_empty() {
+            return;
         }
+        self.model.param_jacobian(t, y, self.p, self.pjac);
         let np = self.p.len();
-        for c in 0..self.cols {
-            let sc = &s[c * dim..(c + 1) * dim];
+        for c in n_dir..self.cols {
             let dsc = &mut ds[c * dim..(c + 1) * dim];
+            let j = self.param_cols[c - n_dir];
             for (i, d) in dsc.iter_mut().enumerate() {
-                let row = &self.jac[i * dim..(i + 1) * dim];
-                *d = row.iter().zip(sc).map(|(a, b)| a * b).sum();
-            }
-            if c >= n_dir {
-                let j = self.param_cols[c - n_dir];
-                for (i, d) in dsc.iter_mut().enumerate() {
-                    *d += self.pjac[i * np + j];
-                }
+                *d += self.pjac[i * np + j];
             }
         }
     }
