@@ -78,10 +78,11 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let mut f_outs = Vec::new();
     let mut f_names = Vec::new();
     let mut f_tex = Vec::new();
-    for ((f, grad), decl) in d
+    for (((f, grad), pgrad), decl) in d
         .functions
         .iter()
         .zip(&d.function_gradients)
+        .zip(&d.function_param_gradients)
         .zip(&m.functions)
     {
         f_outs.push(*f);
@@ -97,6 +98,16 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
             std::slice::from_ref(grad),
             std::slice::from_ref(&decl.name.text),
             &cols,
+        );
+        f_outs.extend(o);
+        f_names.extend(n);
+        f_tex.extend(tex);
+        // The parameter gradient (`function_param_gradient`) shares the listing.
+        let (o, n, tex) = nonzero(
+            d,
+            std::slice::from_ref(pgrad),
+            std::slice::from_ref(&decl.name.text),
+            &porder,
         );
         f_outs.extend(o);
         f_names.extend(n);
