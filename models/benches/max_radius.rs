@@ -12,6 +12,7 @@ use costate_runtime::integrate::Options;
 use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
 use costate_runtime::variational::Propagator;
+use costate_runtime::Model;
 
 /// Best (smallest) per-call wall time of `f` over batches of repeated calls,
 /// each batch about 20 ms, for about `budget` overall. The minimum rather than
@@ -114,6 +115,18 @@ fn main() {
         s[0] += 1e-300;
         ds[0]
     });
+    // What the variational system calls per stage: rhs and J S together,
+    // generated (nonzero entries only) and the trait's dense default.
+    let t_times = time(budget, || {
+        model.jacobian_times(0.0, black_box(&y0), &p, &s, 4, &mut f, &mut ds, &mut jac);
+        ds[0]
+    });
+    let dense_model = DenseDefault(model);
+    let t_times_dense = time(budget, || {
+        dense_model.jacobian_times(0.0, black_box(&y0), &p, &s, 4, &mut f, &mut ds, &mut jac);
+        ds[0]
+    });
+    model.rhs_and_jacobian(0.0, &y0, &p, &mut f, &mut jac);
     let nonzero = jac.iter().filter(|v| **v != 0.0).count();
     println!("{:<34} {:>10} {:>8}", "", "time (ns)", "ratio");
     println!(
@@ -135,10 +148,22 @@ fn main() {
         t_prod.as_secs_f64() / t_rhs.as_secs_f64()
     );
     println!(
-        "{:<34} {:>10.1} {:>8.2}\n",
+        "{:<34} {:>10.1} {:>8.2}",
         format!("A S skipping zeros ({nonzero}/100 nonzero)"),
         t_sparse.as_secs_f64() * 1e9,
         t_sparse.as_secs_f64() / t_rhs.as_secs_f64()
+    );
+    println!(
+        "{:<34} {:>10.1} {:>8.2}",
+        "jacobian_times, trait default",
+        t_times_dense.as_secs_f64() * 1e9,
+        t_times_dense.as_secs_f64() / t_rhs.as_secs_f64()
+    );
+    println!(
+        "{:<34} {:>10.1} {:>8.2}\n",
+        "jacobian_times, generated",
+        t_times.as_secs_f64() * 1e9,
+        t_times.as_secs_f64() / t_rhs.as_secs_f64()
     );
 
     println!("one propagation 0 -> 3.32 of state + costate (10 variables), converged costates");
@@ -201,6 +226,26 @@ fn main() {
             sens.stats.accepted,
             us(t_sens),
             t_sens.as_secs_f64() / t_plain.as_secs_f64()
+        );
+        // The same columns through the trait's dense `jacobian_times`.
+        let mut prop_dense = Propagator::new(&dense_model, &p, Options::new(rtol, rtol)).unwrap();
+        let t_sens_dense = time(budget, || {
+            let mut y = y0.clone();
+            s.fill(0.0);
+            for (c, slot) in [5, 7, 8, 9].into_iter().enumerate() {
+                s[c * 10 + slots[slot]] = 1.0;
+            }
+            prop_dense
+                .propagate_sensitivities(0.0, 3.32, &mut y, &mut s, &[], &mut [], &mut ())
+                .unwrap()
+        });
+        println!(
+            "{:<8.0e} {:>28} {:>7} {:>12.2} {:>10.2}",
+            rtol,
+            "Newton columns, dense default",
+            sens.stats.accepted,
+            us(t_sens_dense),
+            t_sens_dense.as_secs_f64() / t_plain.as_secs_f64()
         );
     }
 
@@ -316,5 +361,66 @@ impl SplitMix {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The model with the trait's dense default `jacobian_times` (the product
+/// before the generated one): the in-process baseline for the variational stage.
+struct DenseDefault(&'static dyn Model);
+
+impl Model for DenseDefault {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn independent(&self) -> &'static str {
+        self.0.independent()
+    }
+    fn states(&self) -> &'static [costate_runtime::StateInfo] {
+        self.0.states()
+    }
+    fn parameters(&self) -> &'static [costate_runtime::ParamInfo] {
+        self.0.parameters()
+    }
+    fn controls(&self) -> &'static [costate_runtime::ControlInfo] {
+        self.0.controls()
+    }
+    fn functions(&self) -> &'static [costate_runtime::FunctionInfo] {
+        self.0.functions()
+    }
+    fn order(&self) -> &'static [&'static str] {
+        self.0.order()
+    }
+    fn param_order(&self) -> &'static [&'static str] {
+        self.0.param_order()
+    }
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn n_params(&self) -> usize {
+        self.0.n_params()
+    }
+    fn rhs(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, p, dy)
+    }
+    fn jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
+        self.0.jacobian(t, y, p, jac)
+    }
+    fn rhs_and_jacobian(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64], jac: &mut [f64]) {
+        self.0.rhs_and_jacobian(t, y, p, dy, jac)
+    }
+    fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
+        self.0.param_jacobian(t, y, p, jac)
+    }
+    fn hamiltonian(&self, t: f64, y: &[f64], p: &[f64]) -> f64 {
+        self.0.hamiltonian(t, y, p)
+    }
+    fn control_values(&self, t: f64, y: &[f64], p: &[f64], u: &mut [f64]) {
+        self.0.control_values(t, y, p, u)
+    }
+    fn function(&self, k: usize, t: f64, y: &[f64], p: &[f64]) -> f64 {
+        self.0.function(k, t, y, p)
+    }
+    fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], g: &mut [f64]) -> f64 {
+        self.0.function_gradient(k, t, y, p, g)
     }
 }
