@@ -6,7 +6,8 @@
 //! and `S' = J S + dF/dp` for a parameter `p_j` (TN D-5117 appendix B calls
 //! their solutions the integrated partial derivatives). [`Propagator`]
 //! integrates `z = [y, S]` with [`Dop853`](crate::integrate::Dop853), calling
-//! [`Model::rhs_and_jacobian`](crate::Model::rhs_and_jacobian) once per stage.
+//! [`Model::jacobian_times`](crate::Model::jacobian_times) once per stage
+//! (generated models apply only the nonzero Jacobian entries to `S`).
 //!
 //! # Usage
 //!
