@@ -177,3 +177,79 @@ pub fn emit(d: &Derived) -> TokenStream {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use proc_macro2::{Ident, Span};
+
+    use super::super::spec::*;
+    use super::super::{check, derive};
+
+    fn loc() -> Loc {
+        Loc::at(Span::call_site())
+    }
+    fn var(s: &str) -> Expr {
+        Expr::Name(Name::new(s, Span::call_site()))
+    }
+    fn bin(op: BinOp, a: Expr, b: Expr) -> Expr {
+        Expr::Binary {
+            op,
+            lhs: Box::new(a),
+            rhs: Box::new(b),
+            op_loc: loc(),
+        }
+    }
+    fn state(x: &str, lam: &str) -> Decl {
+        Decl::State {
+            name: Name::new(x, Span::call_site()),
+            costate: Some(Name::new(lam, Span::call_site())),
+            shape: Shape::Scalar,
+        }
+    }
+
+    /// The oscillator `H = lam_x v - k x lam_v`: `J` has the literal entries
+    /// `dx'/dv = 1` and `dlam_v'/dlam_x = -1`, and `-k`, `k` elsewhere.
+    #[test]
+    fn unit_entries_are_additions_and_only_nonzero_entries_are_computed() {
+        use BinOp::*;
+        let spec = ModelSpec {
+            doc: vec![" Oscillator.".into()],
+            type_name: Ident::new("Osc", Span::call_site()),
+            name: "osc".into(),
+            name_loc: loc(),
+            decls: vec![
+                Decl::Independent {
+                    name: Name::new("t", Span::call_site()),
+                    keyword: loc(),
+                },
+                Decl::Param {
+                    name: Name::new("k", Span::call_site()),
+                    shape: Shape::Scalar,
+                },
+                state("x", "lam_x"),
+                state("v", "lam_v"),
+                Decl::Hamiltonian {
+                    keyword: loc(),
+                    value: bin(
+                        Sub,
+                        bin(Mul, var("lam_x"), var("v")),
+                        bin(Mul, bin(Mul, var("k"), var("x")), var("lam_v")),
+                    ),
+                },
+            ],
+            header_loc: loc(),
+        };
+        let d = derive::derive(&check::check(&spec).unwrap());
+        let code = super::emit(&d).to_string().replace(' ', "");
+        // y = (x, v, lam_x, lam_v): x' = v, v' = -k x, lam_x' = k lam_v, lam_v' = -lam_x.
+        assert!(code.contains("dsc[0]=sc[1];"), "{code}");
+        assert!(code.contains("dsc[3]=-sc[2];"), "{code}");
+        assert!(code.contains("dsc[1]=jac_nz0*sc[0];"), "{code}");
+        assert!(code.contains("dsc[2]=jac_nz1*sc[3];"), "{code}");
+        // Two computed entries (-k and k), nothing for the zeros or the units.
+        assert!(
+            code.contains("letjac_nz1:f64;") && !code.contains("jac_nz2"),
+            "{code}"
+        );
+    }
+}
