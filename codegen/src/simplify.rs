@@ -568,6 +568,21 @@ impl Graph {
         match node {
             Node::Bin(op @ (Op2::Mul | Op2::Div), a, b) => {
                 match (self.node(a), self.node(b)) {
+                    // 1 x = x, (-1) x = -x, x / 1 = x, x / (-1) = -x
+                    (Node::Const(k), _) if op == Op2::Mul && k.abs() == 1.0 => {
+                        if k > 0.0 {
+                            b
+                        } else {
+                            self.make_neg(b)
+                        }
+                    }
+                    (_, Node::Const(k)) if k.abs() == 1.0 => {
+                        if k > 0.0 {
+                            a
+                        } else {
+                            self.make_neg(a)
+                        }
+                    }
                     // c1 (c2 x) = (c1 c2) x
                     (Node::Const(k), Node::Bin(Op2::Mul, c, q)) if op == Op2::Mul => {
                         match self.as_const(c) {

@@ -480,6 +480,14 @@ fn products_merge_equal_bases_across_quotients() {
         let y3 = r.powi(r.y, 3);
         (r.bin(Op2::Div, ab, y2), r.bin(Op2::Div, num, y3))
     });
+    rule("(-1) (x (y z)) = -(x (y z)) without flattening", |r| {
+        let z = r.g.symbol("z", SymKind::State);
+        let m1 = r.c(-1.0);
+        let yz = r.bin(Op2::Mul, r.y, z);
+        let p = r.bin(Op2::Mul, yz, r.x);
+        let want = r.neg(p);
+        (r.bin(Op2::Mul, m1, p), want)
+    });
     rule("x x^-1 = 1 (extends at x = 0)", |r| {
         let p = r.powi(r.x, -1);
         (r.bin(Op2::Mul, r.x, p), r.c(1.0))
