@@ -27,7 +27,7 @@
 //! | `0 + x = x`, `x - 0 = x`, `0 - x = -x` | |
 //! | `a t + b t = (a + b) t`, `a t - b t = (a - b) t` for numbers `a`, `b` and one monomial `t` (so `x + x = 2 x`) | rounding only; extends where `a t` overflows |
 //! | `x - x = 0`, and `a t - a t = 0` | extends: `inf - inf` is NaN |
-//! | `x + (-y) = x - y`, `(-x) + y = y - x`, `x - (-y) = x + y`, `(-x) - y = -(x + y)`, also for `-y` written `c y`, `c / y` with `c < 0` | |
+//! | `x + (-y) = x - y`, `(-x) + y = y - x`, `x - (-y) = x + y`, `(-x) - y = -(x + y)`, also for `-y` written `c y`, `c / y` or `(c z) / y` with `c < 0` | |
 //! | `-(-x) = x`, `-(x - y) = y - x`, `-((p - q) + y) = (q - p) - y`, `-(c x) = (-c) x`, `-(c / x) = (-c) / x` | |
 //! | `-(t (p - q)^k) = t (q - p)^k` for odd `k` | |
 //! | **product normal form** (below): `c1 (c2 x) = (c1 c2) x`, `(x / 2) 4 = 2 x`, `(x/4) 2 = x / 2` | rounding only |
@@ -144,6 +144,12 @@ impl Graph {
             r.negative = c < 0.0;
             return Some(self.build_product(r));
         }
+        // a + (-c x) / y = a - (c x) / y: a negative coefficient nested in
+        // the leading operand of a quotient
+        if let Some(nb) = self.nested_minus(b) {
+            let op = if add { Op2::Sub } else { Op2::Add };
+            return Some(self.make_bin(op, a, nb));
+        }
         let (neg_a, neg_b) = (self.leads_with_minus(a), self.leads_with_minus(b));
         if neg_b {
             let nb = self.make_neg(b);
@@ -165,6 +171,35 @@ impl Graph {
             }
         }
         None
+    }
+
+    /// `-e` when `e` is a quotient `(c x) / y` (or `((c x) z) / y`, ...) with
+    /// `c < 0`: the same node with `-c` in place of `c`.
+    fn nested_minus(&mut self, e: ExprId) -> Option<ExprId> {
+        fn walk(g: &mut Graph, e: ExprId, top: bool) -> Option<ExprId> {
+            match g.node(e) {
+                Node::Const(c) if c < 0.0 && !top => Some(g.constant(-c)),
+                Node::Bin(op @ (Op2::Mul | Op2::Div), a, b) if top || op == Op2::Mul => {
+                    if top && op == Op2::Mul {
+                        return None;
+                    }
+                    let na = walk(g, a, false)?;
+                    let node = if op == Op2::Mul {
+                        g.ordered_mul(na, b)
+                    } else {
+                        Node::Bin(op, na, b)
+                    };
+                    Some(g.raw(node))
+                }
+                _ => None,
+            }
+        }
+        match self.node(e) {
+            Node::Bin(Op2::Div, a, _) if matches!(self.node(a), Node::Bin(Op2::Mul, ..)) => {
+                walk(self, e, true)
+            }
+            _ => None,
+        }
     }
 
     /// Whether `e` is written with a leading minus sign that [`Graph::make_neg`]

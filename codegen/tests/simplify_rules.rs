@@ -559,6 +559,13 @@ fn sums_collect_like_terms_and_move_signs() {
         };
         (r.bin(Op2::Sub, r.x, b), want)
     });
+    rule("x + (-2 y) / x^3 = x - (2 y) / x^3", |r| {
+        let (m2, two) = (r.c(-2.0), r.c(2.0));
+        let x3 = r.powi(r.x, 3);
+        let (n, p) = (r.bin(Op2::Mul, m2, r.y), r.bin(Op2::Mul, two, r.y));
+        let (b, q) = (r.bin(Op2::Div, n, x3), r.bin(Op2::Div, p, x3));
+        (r.bin(Op2::Add, r.x, b), r.bin(Op2::Sub, r.x, q))
+    });
     rule("-((x - y) + x y) = (y - x) - x y", |r| {
         let d = r.bin(Op2::Sub, r.x, r.y);
         let xy = r.bin(Op2::Mul, r.x, r.y);
