@@ -57,8 +57,8 @@
 //! into the sign, powers and quotients into integer exponents, equal bases are
 //! merged and bases sorted by id. A base is anything else (a symbol, a sum, a
 //! function call). When that reading simplifies the expression (a rule of the
-//! table fires) and building it adds no more new nodes to the graph than the
-//! node as built (one more when constants merge), the product is rebuilt as `c * num / den`
+//! table fires) and building it adds no more operations to the graph than the
+//! bases and constants it removed, the product is rebuilt as `c * num / den`
 //! with factors in id order (`2*gm/r^3`); otherwise the node is kept as built,
 //! because a product that is also a shared operand elsewhere (`lam_u / t0`
 //! used in several Jacobian entries) would otherwise be recomputed in every
@@ -529,9 +529,8 @@ impl Graph {
     }
 
     /// Whether building `p` adds no more operations to the graph than the node
-    /// as built (one more when it merges constants, which the old node then no
-    /// longer needs). Keeps the normal form from unsharing products; a merge of
-    /// bases into a product of at most two factors is always taken.
+    /// as built, plus one per base the merge removed (the operand that held it
+    /// is then usually dead). Keeps the normal form from unsharing products.
     fn worth_it(&self, p: &Product, fallback: &Node) -> bool {
         let removed = p.collected - p.factors.len() + p.consts.saturating_sub(1) as usize;
         if p.cn == 0.0 || p.factors.len() <= 1 || removed > 0 && p.factors.len() <= 2 {
@@ -595,7 +594,7 @@ impl Graph {
             new += 1;
         }
         let base = usize::from(!self.index_has(fallback));
-        new <= base + usize::from(p.consts > 1)
+        new <= base + removed
     }
 
     /// The node as built, with negations moved out of it: `(-x) y = -(x y)`,
