@@ -9,7 +9,7 @@
 
 /// Polar formulation, Hamiltonian (1.9) `H = H0 + a xi mu H1`.
 ///
-/// The paper prints `H1` (1.11) only in the orbital variables and refers to [1]
+/// The paper prints `H1` (1.11) only in the orbital variables and refers to \[1\]
 /// for `H0` and `H1` in polar variables. Written back through (1.6), (1.7):
 /// `H1 = mu lam_mu / c + lam_ur sin psi + lam_utheta cos psi`, and `H0` is the
 /// Kepler Hamiltonian `lam_r u_r + lam_theta u_theta / r + lam_ur (u_theta^2/r -
