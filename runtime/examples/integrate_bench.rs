@@ -162,7 +162,7 @@ fn main() {
     );
 
     println!();
-    println!("## Bryson-Ho polar model (Jacobian by dual numbers, one pass per column), 10 x 10 STM over tf = 3.32, rtol = atol = 1e-12");
+    println!("## Bryson-Ho polar model (hand-written Jacobian), 10 x 10 STM over tf = 3.32, rtol = atol = 1e-12");
     let lam = [-0.4, 0.2, 0.8, 1.1, -0.3];
     let mut prop = Propagator::new(&Polar, &PARAMS_BRYSON_HO, Options::new(1e-12, 1e-12)).unwrap();
     let mut phi = vec![0.0; 100];

@@ -4,6 +4,6 @@
 #![allow(dead_code)]
 
 pub mod checks;
-pub mod dual_jacobian;
 pub mod kepler;
 pub mod polar;
+pub mod polar_mass_hand;
