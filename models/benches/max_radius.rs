@@ -121,7 +121,7 @@ fn main() {
         model.jacobian_times(0.0, black_box(&y0), &p, &s, 4, &mut f, &mut ds, &mut jac);
         ds[0]
     });
-    let dense_model = DenseDefault(model);
+    let dense_model = costate_runtime::baseline::DenseJacobianTimes(model);
     let t_times_dense = time(budget, || {
         dense_model.jacobian_times(0.0, black_box(&y0), &p, &s, 4, &mut f, &mut ds, &mut jac);
         ds[0]
@@ -361,66 +361,5 @@ impl SplitMix {
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// The model with the trait's dense default `jacobian_times` (the product
-/// before the generated one): the in-process baseline for the variational stage.
-struct DenseDefault(&'static dyn Model);
-
-impl Model for DenseDefault {
-    fn name(&self) -> &'static str {
-        self.0.name()
-    }
-    fn independent(&self) -> &'static str {
-        self.0.independent()
-    }
-    fn states(&self) -> &'static [costate_runtime::StateInfo] {
-        self.0.states()
-    }
-    fn parameters(&self) -> &'static [costate_runtime::ParamInfo] {
-        self.0.parameters()
-    }
-    fn controls(&self) -> &'static [costate_runtime::ControlInfo] {
-        self.0.controls()
-    }
-    fn functions(&self) -> &'static [costate_runtime::FunctionInfo] {
-        self.0.functions()
-    }
-    fn order(&self) -> &'static [&'static str] {
-        self.0.order()
-    }
-    fn param_order(&self) -> &'static [&'static str] {
-        self.0.param_order()
-    }
-    fn dim(&self) -> usize {
-        self.0.dim()
-    }
-    fn n_params(&self) -> usize {
-        self.0.n_params()
-    }
-    fn rhs(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) {
-        self.0.rhs(t, y, p, dy)
-    }
-    fn jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
-        self.0.jacobian(t, y, p, jac)
-    }
-    fn rhs_and_jacobian(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64], jac: &mut [f64]) {
-        self.0.rhs_and_jacobian(t, y, p, dy, jac)
-    }
-    fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
-        self.0.param_jacobian(t, y, p, jac)
-    }
-    fn hamiltonian(&self, t: f64, y: &[f64], p: &[f64]) -> f64 {
-        self.0.hamiltonian(t, y, p)
-    }
-    fn control_values(&self, t: f64, y: &[f64], p: &[f64], u: &mut [f64]) {
-        self.0.control_values(t, y, p, u)
-    }
-    fn function(&self, k: usize, t: f64, y: &[f64], p: &[f64]) -> f64 {
-        self.0.function(k, t, y, p)
-    }
-    fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], g: &mut [f64]) -> f64 {
-        self.0.function_gradient(k, t, y, p, g)
     }
 }

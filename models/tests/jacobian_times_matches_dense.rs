@@ -80,61 +80,13 @@ fn jacobian_times_equals_dense_product_for_every_model() {
     }
 }
 
-/// A hand-written model keeps the trait's dense default, which must agree too.
+/// The trait's dense default (seen through `DenseJacobianTimes`) must agree too.
 #[test]
 fn default_jacobian_times_is_the_dense_product() {
     use costate_runtime::Model;
-    struct Dense<'a>(&'a dyn Model);
-    impl Model for Dense<'_> {
-        fn name(&self) -> &'static str {
-            self.0.name()
-        }
-        fn independent(&self) -> &'static str {
-            self.0.independent()
-        }
-        fn states(&self) -> &'static [costate_runtime::StateInfo] {
-            self.0.states()
-        }
-        fn parameters(&self) -> &'static [costate_runtime::ParamInfo] {
-            self.0.parameters()
-        }
-        fn controls(&self) -> &'static [costate_runtime::ControlInfo] {
-            self.0.controls()
-        }
-        fn functions(&self) -> &'static [costate_runtime::FunctionInfo] {
-            self.0.functions()
-        }
-        fn order(&self) -> &'static [&'static str] {
-            self.0.order()
-        }
-        fn param_order(&self) -> &'static [&'static str] {
-            self.0.param_order()
-        }
-        fn rhs(&self, t: f64, y: &[f64], p: &[f64], dy: &mut [f64]) {
-            self.0.rhs(t, y, p, dy)
-        }
-        fn jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
-            self.0.jacobian(t, y, p, jac)
-        }
-        fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]) {
-            self.0.param_jacobian(t, y, p, jac)
-        }
-        fn hamiltonian(&self, t: f64, y: &[f64], p: &[f64]) -> f64 {
-            self.0.hamiltonian(t, y, p)
-        }
-        fn control_values(&self, t: f64, y: &[f64], p: &[f64], u: &mut [f64]) {
-            self.0.control_values(t, y, p, u)
-        }
-        fn function(&self, k: usize, t: f64, y: &[f64], p: &[f64]) -> f64 {
-            self.0.function(k, t, y, p)
-        }
-        fn function_gradient(&self, k: usize, t: f64, y: &[f64], p: &[f64], g: &mut [f64]) -> f64 {
-            self.0.function_gradient(k, t, y, p, g)
-        }
-    }
     let mut rng = Rng(7);
     for generated in costate_models::registry::models() {
-        let m = Dense(generated);
+        let m = costate_runtime::baseline::DenseJacobianTimes(generated);
         let (n, np) = (m.dim(), m.n_params());
         let (mut y, mut p) = (vec![0.0; n], vec![0.0; np]);
         let mut jac = vec![0.0; n * n];

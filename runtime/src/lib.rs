@@ -6,6 +6,7 @@
 //! boundary-value problem by Newton-Raphson shooting. It knows nothing of how a
 //! model was derived.
 
+pub mod baseline;
 pub mod check;
 pub mod integrate;
 pub mod model;
