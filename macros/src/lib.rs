@@ -1,12 +1,11 @@
 //! `costate-macros`: the `hamiltonian!` proc-macro.
 //!
-//! The macro parses the model DSL into a `costate_codegen::model::spec::ModelSpec`
-//! (this crate does syntax only) and hands it to `costate_codegen::model`, which
+//! The macro hands its tokens to `costate_codegen::model::parse` (the one DSL
+//! parser, shared with mission files and transcribed equations), then to
+//! `costate_codegen::model`, which
 //! checks names and shapes, derives the canonical equations and emits the code.
 //! Every mistake in the model text is a compile error at the offending token.
 //! See [`hamiltonian!`] for the language and `docs/tutorial.md` for a walk-through.
-
-mod parse;
 
 use proc_macro::TokenStream;
 use proc_macro2::TokenTree;
@@ -154,7 +153,7 @@ use proc_macro2::TokenTree;
 #[proc_macro]
 pub fn hamiltonian(input: TokenStream) -> TokenStream {
     let started = std::time::Instant::now();
-    let parsed = match syn::parse::<parse::Parsed>(input) {
+    let parsed = match syn::parse::<costate_codegen::model::parse::Parsed>(input) {
         Ok(p) => p.0,
         Err(e) => return e.to_compile_error().into(),
     };

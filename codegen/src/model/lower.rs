@@ -90,7 +90,7 @@ pub fn lower(m: &Checked) -> Lowered {
     let mut lw = Lowerer {
         g: &mut g,
         env,
-        model: m,
+        model: Some(m),
     };
     let mut laws = Vec::new();
     for c in &m.controls {
@@ -118,7 +118,20 @@ struct Lowerer<'g, 'm, 'a> {
     g: &'g mut Graph,
     /// Values of declared names; lets are added when first used.
     env: HashMap<String, Value>,
-    model: &'m Checked<'a>,
+    /// The model whose lets are inlined on first use; `None` for an expression
+    /// outside a model, where `env` holds every name.
+    model: Option<&'m Checked<'a>>,
+}
+
+/// Lowers an expression outside a model: `env` holds every name it uses
+/// (see [`super::namespace`]).
+pub(super) fn lower_free(g: &mut Graph, env: &HashMap<String, Value>, e: &Expr) -> Value {
+    let mut lw = Lowerer {
+        g,
+        env: env.clone(),
+        model: None,
+    };
+    lw.expr(e)
 }
 
 impl Lowerer<'_, '_, '_> {
@@ -146,9 +159,12 @@ impl Lowerer<'_, '_, '_> {
                     return *v;
                 }
                 // Only lets are missing from `env` (the checker resolved every name).
-                let entity = &self.model.names[&n.text];
+                let Some(model) = self.model else {
+                    return Value::Scalar(self.g.constant(f64::NAN));
+                };
+                let entity = &model.names[&n.text];
                 debug_assert_eq!(entity.role, Role::Let);
-                let def = &self.model.lets[entity.index];
+                let def = &model.lets[entity.index];
                 let v = self.expr(def.value);
                 self.env.insert(n.text.clone(), v);
                 v

@@ -4,8 +4,8 @@
 //!
 //! The pipeline, one module per step:
 //!
-//! 1. [`spec`]: the parsed model (the macro builds it; every node keeps its
-//!    source location);
+//! 1. [`parse`]: DSL tokens (from the macro, or text read at run time) to
+//!    [`spec`], the parsed model (every node keeps its source location);
 //! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
 //!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`);
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
@@ -26,6 +26,8 @@ pub mod emit;
 pub mod error;
 mod jacobian_product;
 pub mod lower;
+pub mod namespace;
+pub mod parse;
 mod shapes;
 pub mod spec;
 

@@ -1,9 +1,13 @@
 //! Tokens to [`ModelSpec`]: syntax only. Names, shapes and dependencies are
-//! checked by `costate_codegen::model::check`, which knows every declaration.
+//! checked by [`super::check`], which knows every declaration.
+//!
+//! One parser serves every place the DSL's syntax is written: the
+//! `hamiltonian!` macro (tokens from the compiler), and text read at run time
+//! (mission files, transcribed paper equations) through [`parse_expr_str`],
+//! which tokenizes with `proc_macro2`'s fallback lexer so that errors carry a
+//! line and column inside the text.
 
-use costate_codegen::model::spec::{
-    BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Sample, Shape,
-};
+use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Sample, Shape};
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
 use syn::{bracketed, parenthesized, Attribute, Ident, LitFloat, LitInt, LitStr, Token};
@@ -484,12 +488,77 @@ fn list(content: ParseStream) -> syn::Result<Vec<Expr>> {
     Ok(items)
 }
 
+/// A whole expression, as the macro would read it.
+pub struct ParsedExpr(pub Expr);
+
+impl Parse for ParsedExpr {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let e = expr(input)?;
+        if !input.is_empty() {
+            return Err(input.error(
+                "unexpected text after the expression: an operator is missing or misplaced",
+            ));
+        }
+        Ok(ParsedExpr(e))
+    }
+}
+
+/// A syntax error in text, located by line and column (1-based line, 0-based
+/// column in characters, as `proc_macro2` counts them) within that text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TextError {
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl std::fmt::Display for TextError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column + 1, self.message)
+    }
+}
+
+/// Where a span of run-time-parsed text starts (line 1-based, column 0-based).
+pub fn line_column(span: Span) -> (usize, usize) {
+    let start = span.start();
+    (start.line, start.column)
+}
+
+/// Parses `text` as one DSL expression (`v - sqrt(gm/r)`, `norm(r) - r_target`).
+/// Text that Rust's lexer cannot tokenize (an unclosed parenthesis, a stray
+/// quote) is an error at line 1, column 0.
+pub fn parse_expr_str(text: &str) -> Result<Expr, TextError> {
+    let tokens: proc_macro2::TokenStream = text.parse().map_err(|e: proc_macro2::LexError| {
+        let (line, column) = line_column(e.span());
+        TextError {
+            line,
+            column,
+            message: format!("cannot read the text as tokens ({e}): check brackets and quotes"),
+        }
+    })?;
+    if tokens.is_empty() {
+        return Err(TextError {
+            line: 1,
+            column: 0,
+            message: "empty expression".into(),
+        });
+    }
+    syn::parse2::<ParsedExpr>(tokens).map(|p| p.0).map_err(|e| {
+        let (line, column) = line_column(e.span());
+        TextError {
+            line,
+            column,
+            message: e.to_string(),
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     //! Precedence and associativity of the expression grammar, read back
     //! through the fully parenthesising printer of `Expr`.
     use super::Parsed;
-    use costate_codegen::model::spec::Decl;
+    use crate::model::spec::Decl;
 
     fn hamiltonian_of(expr: &str) -> String {
         let src = format!("model M = \"m\"; independent t; state x -> l; hamiltonian = {expr};");
@@ -587,7 +656,7 @@ mod tests {
     /// and real exponents, unary minus, components, vector literals).
     #[test]
     fn every_function_lowers_to_its_meaning() {
-        use costate_codegen::model::{check, derive};
+        use crate::model::{check, derive};
         let src = "model M = \"m\"; independent t; param k, n: vec3; input a; \
                    state r: vec3 -> mu, m -> lam; \
                    let w = cross(r, n) / norm(r) + [m, -m, 2]*k - r; \
