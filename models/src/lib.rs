@@ -5,6 +5,7 @@
 //! problems assembled from models), `cli` (the `costate` program's commands).
 
 pub mod cartesian;
+pub mod classic;
 pub mod cli;
 pub mod missions;
 pub mod orbital;

@@ -13,6 +13,8 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::cartesian::launch_regular_free::LaunchRegularFree,
         &crate::cartesian::launch_singular_free::LaunchSingularFree,
         &crate::cartesian::space_tug::SpaceTug,
+        &crate::cartesian::planar_thrust::PlanarThrust,
+        &crate::classic::double_integrator::DoubleIntegrator,
     ]
 }
 

@@ -24,8 +24,6 @@
 //! [`evaluate`] is the whole computation without the file handling, so tests
 //! call exactly the code path of the command.
 
-use std::io::Read;
-
 use costate_runtime::{Model, Shape};
 use serde::Serialize;
 use serde_json::{Map, Value};
@@ -86,15 +84,9 @@ fn source_name(path: &str) -> String {
     }
 }
 
-fn read_point(path: &str) -> Result<String, CliError> {
-    let mut text = String::new();
-    let result = if path == "-" {
-        std::io::stdin().read_to_string(&mut text).map(|_| ())
-    } else {
-        std::fs::File::open(path).and_then(|mut f| f.read_to_string(&mut text).map(|_| ()))
-    };
-    result.map_err(|e| CliError::new(format!("cannot read {}: {e}", source_name(path))))?;
-    Ok(text)
+pub fn read_point(path: &str) -> Result<String, CliError> {
+    super::read_bounded(std::path::Path::new(path), 16 << 20)
+        .map_err(|e| CliError::new(format!("{} ({})", e, source_name(path))))
 }
 
 /// Parse the text of a point. Unlike `serde_json::from_str::<Value>`, a key
@@ -169,6 +161,22 @@ mod strict {
 /// the model itself is not finite (for example `r = 0`) is an error too, since
 /// JSON has no representation for it.
 pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError> {
+    let (t, y, p) = point_values(model, point)?;
+    let independent = model.independent();
+    let dim = model.dim();
+    let mut rhs = vec![0.0; dim];
+    let mut jac = vec![0.0; dim * dim];
+    model.rhs_and_jacobian(t, &y, &p, &mut rhs, &mut jac);
+    let hamiltonian = model.hamiltonian(t, &y, &p);
+    evaluation(model, independent, rhs, jac, hamiltonian)
+}
+
+/// The independent variable, `y` and `p` of a point (the parsed input JSON),
+/// every user mistake an `Err` naming the offending key.
+pub fn point_values(
+    model: &dyn Model,
+    point: &Value,
+) -> Result<(f64, Vec<f64>, Vec<f64>), CliError> {
     let point = point.as_object().ok_or_else(|| {
         CliError::new("the point must be a JSON object with keys t, state, costate, params")
     })?;
@@ -224,13 +232,17 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
     fill(model, point, "state", &sections, &mut y)?;
     fill(model, point, "costate", &sections, &mut y)?;
     fill(model, point, "params", &sections, &mut p)?;
+    Ok((t, y, p))
+}
 
+fn evaluation(
+    model: &dyn Model,
+    independent: &str,
+    rhs: Vec<f64>,
+    jac: Vec<f64>,
+    hamiltonian: f64,
+) -> Result<Evaluation, CliError> {
     let dim = model.dim();
-    let mut rhs = vec![0.0; dim];
-    let mut jac = vec![0.0; dim * dim];
-    model.rhs_and_jacobian(t, &y, &p, &mut rhs, &mut jac);
-    let hamiltonian = model.hamiltonian(t, &y, &p);
-
     let order = model.order();
     if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
         return Err(not_finite(

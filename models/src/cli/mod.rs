@@ -5,7 +5,12 @@
 pub mod audit;
 pub mod eval;
 pub mod list;
+pub mod missions;
+pub mod propagate;
+mod read;
 pub mod solve;
+
+pub use read::read_bounded;
 
 use clap::{Parser, Subcommand};
 
@@ -55,6 +60,10 @@ pub enum Command {
     Audit(audit::Args),
     /// Solve a mission's two-point boundary-value problem.
     Solve(solve::Args),
+    /// List the shipped missions, one line each.
+    Missions(missions::Args),
+    /// Integrate a model from a point to a value of the independent variable.
+    Propagate(propagate::Args),
 }
 
 /// Run a parsed command line.
@@ -64,5 +73,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Audit(a) => audit::run(a),
         Command::Solve(a) => solve::run(a),
+        Command::Missions(a) => missions::run(a),
+        Command::Propagate(a) => propagate::run(a),
     }
 }

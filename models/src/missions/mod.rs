@@ -1,51 +1,188 @@
-//! Boundary-value problems assembled from models: what `costate solve` runs.
+//! The shipped missions and the one [`Mission`] implementation every mission
+//! uses: a declaration (`models/missions/*.toml`, embedded here, or any file
+//! given to `costate solve --mission`) resolved against the registered models
+//! by `costate-mission`.
 //!
-//! Every mission has named parameters (changed with `--set NAME=VALUE`), solves
+//! Every mission has named settings (changed with `--set NAME=VALUE`), solves
 //! to an [`Outcome`] whose JSON form is the `costate solve --json` **contract**
-//! of DESIGN.md, and writes its trajectory as CSV plus an SVG plot.
+//! of `docs/cli.md`, and writes its trajectory as CSV plus an SVG plot.
 
-pub mod max_radius;
-mod outcome;
+pub mod output;
 pub mod plot;
-pub mod table;
-
-pub use outcome::Outcome;
-pub use table::Table;
 
 use std::path::{Path, PathBuf};
 
-/// A mission parameter that `--set` may change.
+use costate_mission::solve::{Solution, SolveOptions};
+use costate_mission::Errors;
+pub use costate_mission::{Outcome, Table};
+use costate_runtime::shooting::PartialsMode;
+
+/// A mission setting that `--set` may change.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Parameter {
-    pub name: &'static str,
+    pub name: String,
     pub value: f64,
-    pub doc: &'static str,
+    pub unit: String,
+    /// The valid range, as text.
+    pub range: String,
+    pub doc: String,
 }
 
-/// A solvable mission.
-pub trait Mission {
-    /// Name on the command line (`max-radius`).
-    fn name(&self) -> &'static str;
-    /// The parameters `--set` accepts, with their current values.
-    fn parameters(&self) -> Vec<Parameter>;
-    /// Changes one parameter; an unknown name or an out-of-range value is an error.
-    fn set(&mut self, name: &str, value: f64) -> Result<(), String>;
-    /// Chooses how the Newton Jacobian is computed (integrated partials by default).
-    fn set_partials(&mut self, mode: costate_runtime::shooting::PartialsMode);
-    /// Solves the boundary-value problem. `Err` only for a setup that cannot be
-    /// attempted (a missing model); a failed iteration is an unconverged outcome.
-    fn solve(&self) -> Result<(Outcome, Option<Table>), String>;
-    /// Writes the trajectory table as CSV and an SVG plot into `dir`.
-    fn write_outputs(&self, table: &Table, dir: &Path) -> Result<Vec<PathBuf>, String>;
-}
+/// The shipped missions: name and declaration.
+pub const SHIPPED: &[(&str, &str)] = &[
+    ("max-radius", include_str!("../../missions/max-radius.toml")),
+    (
+        "geo-min-time",
+        include_str!("../../missions/geo-min-time.toml"),
+    ),
+    (
+        "double-integrator",
+        include_str!("../../missions/double-integrator.toml"),
+    ),
+];
 
 /// Names of the missions `costate solve` knows.
-pub const MISSIONS: &[&str] = &["max-radius"];
+pub const MISSIONS: &[&str] = &["max-radius", "geo-min-time", "double-integrator"];
 
-/// The mission called `name`, with default parameters.
-pub fn find(name: &str) -> Option<Box<dyn Mission>> {
-    match name {
-        "max-radius" => Some(Box::new(max_radius::MaxRadius::from_registry())),
-        _ => None,
+/// A declared mission bound to the registry, with its settings and solve options.
+#[derive(Clone)]
+pub struct Mission {
+    pub mission: costate_mission::Mission,
+    pub options: SolveOptions,
+}
+
+fn registry(name: &str) -> Option<&'static dyn costate_runtime::Model> {
+    crate::registry::find(name)
+}
+
+impl Mission {
+    /// A mission file's text (`file` names it in messages).
+    pub fn from_toml(file: &str, text: &str) -> Result<Mission, Errors> {
+        Ok(Mission {
+            mission: costate_mission::Mission::from_toml(file, text, &registry)?,
+            options: SolveOptions::default(),
+        })
     }
+
+    /// A mission file on disk (at most 1 MB).
+    pub fn from_file(path: &Path) -> Result<Mission, String> {
+        let text = crate::cli::read_bounded(path, 1 << 20)?;
+        let shown = path.display().to_string();
+        Mission::from_toml(&shown, &text).map_err(|e| e.to_string())
+    }
+
+    pub fn name(&self) -> &str {
+        self.mission.name()
+    }
+
+    /// The settings `--set` accepts, with their current values.
+    pub fn parameters(&self) -> Vec<Parameter> {
+        self.mission
+            .settings
+            .0
+            .iter()
+            .map(|s| Parameter {
+                name: s.name.clone(),
+                value: s.value,
+                unit: s.unit.clone(),
+                range: s.range_text(),
+                doc: s.doc.clone(),
+            })
+            .collect()
+    }
+
+    /// Applies several settings together and validates the whole once.
+    pub fn set_all(&mut self, sets: &[(String, f64)]) -> Result<(), String> {
+        self.mission.set(sets)
+    }
+
+    /// One setting (validated with the others at their current values).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), String> {
+        self.set_all(&[(name.to_string(), value)])
+    }
+
+    /// Starts the next solve from these unknowns (each unknown's guess is the
+    /// setting of its name); names that are not unknowns are ignored.
+    pub fn warm_start(&mut self, unknowns: &[(String, f64)]) -> Result<(), String> {
+        let known: Vec<(String, f64)> = unknowns
+            .iter()
+            .filter(|(n, _)| {
+                self.mission
+                    .spec
+                    .unknown
+                    .iter()
+                    .any(|u| u.name.get_ref() == n)
+            })
+            .cloned()
+            .collect();
+        self.set_all(&known)
+    }
+
+    pub fn set_partials(&mut self, mode: PartialsMode) {
+        self.options.partials = mode;
+    }
+
+    /// Solves (a failed iteration is an unconverged outcome; `Err` only for a
+    /// mission that cannot be built with these settings).
+    pub fn solve(&self) -> Result<(Outcome, Option<Table>), String> {
+        let Solution { outcome, table, .. } = self.solve_full()?;
+        Ok((outcome, table))
+    }
+
+    /// Solves and keeps every unknown (multipliers included).
+    pub fn solve_full(&self) -> Result<Solution, String> {
+        self.mission.solve(&self.options).map_err(|e| e.to_string())
+    }
+
+    /// Writes the trajectory table as CSV and the declared plot as SVG into
+    /// `dir`, each atomically; `stem` is `trajectory` for a converged solve.
+    pub fn write_outputs(
+        &self,
+        table: &Table,
+        dir: &Path,
+        stem: &str,
+    ) -> Result<Vec<PathBuf>, String> {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        let csv = dir.join(format!("{stem}.csv"));
+        output::write_atomic(&csv, table.to_csv().as_bytes())?;
+        let mut written = vec![csv];
+        let spec = &self.mission.spec;
+        if !spec.plot.is_empty() {
+            let panels: Vec<plot::Panel<'_>> = spec
+                .plot
+                .iter()
+                .map(|p| plot::Panel {
+                    title: &p.title,
+                    y_label: &p.y_label,
+                    series: p.series.iter().map(|(c, l)| (c, l.as_str())).collect(),
+                })
+                .collect();
+            let x = spec.plot[0]
+                .x
+                .clone()
+                .unwrap_or_else(|| table.columns[0].clone());
+            let svg = dir.join(format!("{stem}.svg"));
+            output::write_atomic_with(&svg, |tmp| plot::write_svg(table, &x, &panels, tmp))?;
+            written.push(svg);
+        }
+        Ok(written)
+    }
+}
+
+/// The shipped mission called `name`, with default settings.
+pub fn find(name: &str) -> Option<Mission> {
+    let (file, text) = SHIPPED.iter().find(|(n, _)| *n == name)?;
+    // The shipped files are tested to load; a failure here is reported by
+    // `costate solve` as an unknown mission rather than a panic.
+    Mission::from_toml(&format!("models/missions/{file}.toml"), text).ok()
+}
+
+/// Loads a shipped mission, with its errors (for tests and `costate missions`).
+pub fn load(name: &str) -> Result<Mission, String> {
+    let (file, text) = SHIPPED
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| format!("unknown mission `{name}` (known: {})", MISSIONS.join(", ")))?;
+    Mission::from_toml(&format!("models/missions/{file}.toml"), text).map_err(|e| e.to_string())
 }

@@ -2,10 +2,21 @@
 
 use serde_json::{json, Map, Value};
 
-/// What `costate solve` reports. Field names are the JSON contract of DESIGN.md.
+/// One step of a continuation path.
 #[derive(Debug, Clone, PartialEq)]
+pub struct PathStep {
+    /// Value of the continued setting.
+    pub value: f64,
+    pub converged: bool,
+    pub iterations: usize,
+    pub residual_norm: f64,
+}
+
+/// What `costate solve` reports. Field names are the JSON contract of
+/// `docs/cli.md`.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Outcome {
-    pub mission: &'static str,
+    pub mission: String,
     pub converged: bool,
     /// Newton steps taken.
     pub iterations: usize,
@@ -19,12 +30,19 @@ pub struct Outcome {
     pub error: Option<String>,
     /// The printable iteration report.
     pub report: String,
+    /// The derived multipliers `nu` (extra unknowns), by name.
+    pub multipliers: Vec<(String, f64)>,
+    /// The continued setting and the path taken, when the solve continued.
+    pub continuation: Option<(String, Vec<PathStep>)>,
 }
 
 impl Outcome {
     /// `{"mission", "converged", "iterations", "residual_norm", "unknowns",
-    /// "figures"}`, plus `"error"` when not converged. Non-finite numbers
-    /// (a residual norm that could not be evaluated) are `null`.
+    /// "figures"}`, plus `"error"` when not converged, `"multipliers"` when the
+    /// mission has any, and `"continuation"` (`{"setting", "path": [{"value",
+    /// "converged", "iterations", "residual_norm"}...]}`) when it continued.
+    /// Non-finite numbers (a residual norm that could not be evaluated) are
+    /// `null`.
     pub fn to_json(&self) -> Value {
         let named = |v: &[(String, f64)]| {
             Value::Object(
@@ -43,6 +61,19 @@ impl Outcome {
         });
         if let Some(e) = &self.error {
             o["error"] = Value::String(e.clone());
+        }
+        if !self.multipliers.is_empty() {
+            o["multipliers"] = named(&self.multipliers);
+        }
+        if let Some((setting, path)) = &self.continuation {
+            let steps: Vec<Value> = path
+                .iter()
+                .map(|s| {
+                    json!({"value": num(s.value), "converged": s.converged,
+                           "iterations": s.iterations, "residual_norm": num(s.residual_norm)})
+                })
+                .collect();
+            o["continuation"] = json!({"setting": setting, "path": steps});
         }
         o
     }

@@ -1,0 +1,312 @@
+//! A mission with its settings applied: everything resolved to slots and
+//! compiled, ready to become a shooting system ([`Plan::system`]).
+
+use std::sync::Arc;
+
+use costate_runtime::integrate::{Direction, Options};
+use costate_runtime::newton::Unknown;
+use costate_runtime::shooting::{
+    self, Condition, End, Junction, PartialsMode, Point, Problem, Select, ShootingSystem, Surface,
+};
+use costate_runtime::Model;
+
+use crate::point::{ArcParams, ExprEvent, ExprJunction, HamiltonianTerm, PointFn};
+use crate::tape::Tape;
+
+/// How an arc ends, resolved.
+pub enum EndPlan {
+    At(f64),
+    Unknown(usize),
+    /// On the first zero of a compiled expression of the arc's variables.
+    Event {
+        surface: ExprEvent,
+        direction: Direction,
+        t_max: f64,
+    },
+}
+
+pub enum JunctionPlan {
+    Select(Select),
+    Expr(ExprJunction),
+}
+
+pub struct ArcPlan {
+    pub name: String,
+    pub model: &'static dyn Model,
+    pub params: ArcParams,
+    pub end: EndPlan,
+    /// How this arc starts from the previous one (`None` for the first).
+    pub junction: Option<JunctionPlan>,
+}
+
+/// What a condition computes.
+pub enum CondKind {
+    /// A compiled function of the point.
+    Expr(PointFn),
+    /// `H + f` at a free final time (`f` compiled).
+    Hamiltonian(HamiltonianTerm, PointFn),
+    /// `sum_i lambda_i(t0) dx0_i/dz_j`: the matching condition of a free
+    /// initial value (`tape` over `[settings, z]`: the column `dx0/dz_j`,
+    /// then its derivatives with respect to every `z`).
+    InitialMatching {
+        tape: Tape,
+        settings: Vec<f64>,
+        n_states: usize,
+        k: usize,
+    },
+}
+
+pub struct CondPlan {
+    pub name: String,
+    pub scale: f64,
+    pub at: Point,
+    pub kind: Arc<CondKind>,
+    /// The derived equation, for audits.
+    pub text: String,
+}
+
+/// One reported figure.
+pub struct FigurePlan {
+    pub name: String,
+    pub at: Point,
+    pub f: PointFn,
+    pub unit: String,
+}
+
+/// The initial state `y0(z)`: outputs `y0` then `dy0/dz` row-major.
+pub struct InitialPlan {
+    pub tape: Tape,
+    pub settings: Vec<f64>,
+    pub dim: usize,
+}
+
+/// Least-squares start of the multipliers: at the end of the last arc,
+/// outputs `dPsi/dx` (targets and event, row by row), then `lambda - dPhi/dx`,
+/// then (free final time) `dPsi/dt` and `dPhi/dt`.
+pub struct MultiplierStart {
+    pub f: PointFn,
+    pub first: usize,
+    pub count: usize,
+    pub n_states: usize,
+    pub free_time: bool,
+}
+
+pub struct TablePlan {
+    pub columns: Vec<String>,
+    /// Per arc, every column.
+    pub per_arc: Vec<PointFn>,
+    pub unwrap: Vec<bool>,
+    pub per_step: usize,
+}
+
+/// Everything a solve needs, with the settings applied.
+pub struct Plan {
+    pub t0: f64,
+    pub initial: Arc<InitialPlan>,
+    pub arcs: Vec<ArcPlan>,
+    pub unknowns: Vec<Unknown>,
+    /// Guesses of the declared unknowns (the multipliers follow, started by
+    /// least squares).
+    pub guess: Vec<f64>,
+    pub n_declared: usize,
+    pub conditions: Vec<CondPlan>,
+    pub multipliers: Option<MultiplierStart>,
+    pub figures: Vec<FigurePlan>,
+    pub table: Option<TablePlan>,
+    pub options: Options,
+}
+
+struct JunctionRef<'a>(&'a JunctionPlan);
+
+impl Junction for JunctionRef<'_> {
+    fn output_dim(&self, input_dim: usize) -> usize {
+        match self.0 {
+            JunctionPlan::Select(s) => s.output_dim(input_dim),
+            JunctionPlan::Expr(e) => e.output_dim(input_dim),
+        }
+    }
+    fn apply(&self, t: f64, y: &[f64], z: &[f64], out: &mut [f64]) {
+        match self.0 {
+            JunctionPlan::Select(s) => s.apply(t, y, z, out),
+            JunctionPlan::Expr(e) => e.apply(t, y, z, out),
+        }
+    }
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        jy: &mut [f64],
+        jt: &mut [f64],
+        jz: &mut [f64],
+    ) {
+        match self.0 {
+            JunctionPlan::Select(s) => s.jacobian(t, y, z, jy, jt, jz),
+            JunctionPlan::Expr(e) => e.jacobian(t, y, z, jy, jt, jz),
+        }
+    }
+}
+
+impl Plan {
+    /// The shooting system (borrowing the plan's compiled pieces).
+    pub fn system(&self, mode: PartialsMode) -> ShootingSystem<'_> {
+        let init = Arc::clone(&self.initial);
+        let k = self.unknowns.len();
+        let initial: shooting::InitialState<'_> =
+            Box::new(move |z: &[f64], y: &mut [f64], d: Option<&mut [f64]>| {
+                let mut inp = init.settings.clone();
+                inp.extend_from_slice(&z[..k.min(z.len())]);
+                inp.resize(init.settings.len() + k, 0.0);
+                let mut out = vec![0.0; init.tape.len_outputs()];
+                init.tape.eval(&inp, &mut out);
+                y.copy_from_slice(&out[..init.dim]);
+                if let Some(d) = d {
+                    d.copy_from_slice(&out[init.dim..init.dim + init.dim * k]);
+                }
+            });
+        let arcs: Vec<shooting::Arc<'_>> = self
+            .arcs
+            .iter()
+            .map(|a| {
+                let end = match &a.end {
+                    EndPlan::At(t) => End::At(*t),
+                    EndPlan::Unknown(j) => End::Unknown(*j),
+                    EndPlan::Event {
+                        surface,
+                        direction,
+                        t_max,
+                    } => End::Event {
+                        surface: Surface::Custom(surface),
+                        direction: *direction,
+                        t_max: *t_max,
+                    },
+                };
+                let mut arc = shooting::Arc::new(a.model, a.params.values.clone(), end);
+                for &(slot, j) in &a.params.unknowns {
+                    arc = arc.with_param_unknown(slot, j);
+                }
+                arc
+            })
+            .collect();
+        let junctions = self
+            .arcs
+            .iter()
+            .skip(1)
+            .map(|a| {
+                let j = a.junction.as_ref().expect("every later arc has a junction");
+                Box::new(JunctionRef(j)) as Box<dyn Junction + Send + Sync + '_>
+            })
+            .collect();
+        let problem = Problem {
+            t0: self.t0,
+            initial,
+            arcs,
+            junctions,
+            n_unknowns: k,
+            options: self.options.clone(),
+            control_sensitivities: false,
+        };
+        let conditions = self
+            .conditions
+            .iter()
+            .map(|c| {
+                let kind = Arc::clone(&c.kind);
+                Condition::new(
+                    c.name.clone(),
+                    c.scale,
+                    c.at,
+                    move |t, y, z, d| match &*kind {
+                        CondKind::Expr(f) => f.eval(t, y, z, d),
+                        CondKind::Hamiltonian(h, f) => match d {
+                            Some(d) => {
+                                let a = h.eval(t, y, z, Some(&mut *d));
+                                a + f.eval(t, y, z, Some(d))
+                            }
+                            None => h.eval(t, y, z, None) + f.eval(t, y, z, None),
+                        },
+                        CondKind::InitialMatching {
+                            tape,
+                            settings,
+                            n_states,
+                            k,
+                        } => {
+                            let mut inp = settings.clone();
+                            inp.extend_from_slice(&z[..*k]);
+                            let mut out = vec![0.0; tape.len_outputs()];
+                            tape.eval(&inp, &mut out);
+                            let n = *n_states;
+                            // out[i] = dx0_i/dz_j; out[n + i*k + m] = d(dx0_i/dz_j)/dz_m.
+                            let mut v = 0.0;
+                            for i in 0..n {
+                                v += y[n + i] * out[i];
+                            }
+                            if let Some(d) = d {
+                                for i in 0..n {
+                                    d.y[n + i] += out[i];
+                                    for m in 0..*k {
+                                        d.z[m] += y[n + i] * out[n + i * k + m];
+                                    }
+                                }
+                            }
+                            v
+                        }
+                    },
+                )
+            })
+            .collect();
+        ShootingSystem::new(problem, self.unknowns.clone(), conditions).with_mode(mode)
+    }
+
+    /// Multipliers by least squares from a shot at `z` (declared unknowns
+    /// given, multipliers ignored): the `nu` that best satisfy the terminal
+    /// costate conditions there. Returns `z` with them filled in.
+    pub fn start_multipliers(&self, z: &mut [f64]) {
+        let Some(m) = &self.multipliers else { return };
+        for v in &mut z[m.first..m.first + m.count] {
+            *v = 0.0;
+        }
+        let system = self.system(PartialsMode::Integrated);
+        let Ok(traj) = system.problem.shoot(z, false) else {
+            return;
+        };
+        let end = traj.last();
+        let q = m.count;
+        let n = m.n_states;
+        let mut out = vec![0.0; m.f.tape.len_outputs()];
+        let mut inp = vec![0.0; m.f.layout.len()];
+        let last = self.arcs.len() - 1;
+        let p = self.arcs[last].params.at(z);
+        let l = &m.f.layout;
+        inp[..l.ns].copy_from_slice(&m.f.settings);
+        inp[l.z0()..l.z0() + l.k].copy_from_slice(&z[..l.k]);
+        inp[l.t()] = end.t;
+        inp[l.y0()..l.p0()].copy_from_slice(&end.y);
+        inp[l.p0()..l.h()].copy_from_slice(&p);
+        m.f.tape.eval(&inp, &mut out);
+        let rows = n + usize::from(m.free_time);
+        let mut a = nalgebra::DMatrix::<f64>::zeros(rows, q);
+        let mut b = nalgebra::DVector::<f64>::zeros(rows);
+        for i in 0..q {
+            for j in 0..n {
+                a[(j, i)] = out[i * n + j];
+            }
+        }
+        for j in 0..n {
+            b[j] = out[q * n + j];
+        }
+        if m.free_time {
+            let h = self.arcs[last].model.hamiltonian(end.t, &end.y, &p);
+            for i in 0..q {
+                a[(n, i)] = out[q * n + n + i];
+            }
+            b[n] = -(h + out[q * n + n + q]);
+        }
+        if let Ok(nu) = a.svd(true, true).solve(&b, 1e-12) {
+            for (i, v) in nu.iter().enumerate() {
+                if v.is_finite() {
+                    z[m.first + i] = *v;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,322 @@
+//! Compiled functions of a point of the trajectory, and the runtime pieces
+//! built from them: conditions, event surfaces and junctions.
+//!
+//! Every function of a point reads the input vector
+//! `[settings..., z..., t, y..., p..., H]` ([`Layout`]); its tape computes the
+//! value and, for conditions, the exact partial derivatives with respect to
+//! `t`, `y`, `p` and `z`, which the shooting system chains with the point's
+//! total derivatives.
+
+use std::sync::Mutex;
+
+use costate_runtime::shooting::{ConditionPartials, EventFunction, Junction};
+use costate_runtime::Model;
+
+use crate::tape::Tape;
+
+/// Slots of the input vector of a point of arc `i`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub ns: usize,
+    pub k: usize,
+    pub dim: usize,
+    pub np: usize,
+}
+
+/// What an input slot is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Slot {
+    Setting(usize),
+    Unknown(usize),
+    T,
+    Y(usize),
+    P(usize),
+    H,
+}
+
+impl Layout {
+    pub fn z0(&self) -> usize {
+        self.ns
+    }
+    pub fn t(&self) -> usize {
+        self.ns + self.k
+    }
+    pub fn y0(&self) -> usize {
+        self.t() + 1
+    }
+    pub fn p0(&self) -> usize {
+        self.y0() + self.dim
+    }
+    pub fn h(&self) -> usize {
+        self.p0() + self.np
+    }
+    pub fn len(&self) -> usize {
+        self.h() + 1
+    }
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    pub fn slot(&self, i: usize) -> Slot {
+        if i < self.z0() {
+            Slot::Setting(i)
+        } else if i < self.t() {
+            Slot::Unknown(i - self.z0())
+        } else if i == self.t() {
+            Slot::T
+        } else if i < self.p0() {
+            Slot::Y(i - self.y0())
+        } else if i < self.h() {
+            Slot::P(i - self.p0())
+        } else {
+            Slot::H
+        }
+    }
+}
+
+/// Parameters of an arc: fixed values, some replaced by unknowns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArcParams {
+    pub values: Vec<f64>,
+    /// `(slot in p, unknown index)`.
+    pub unknowns: Vec<(usize, usize)>,
+}
+
+impl ArcParams {
+    pub fn at(&self, z: &[f64]) -> Vec<f64> {
+        let mut p = self.values.clone();
+        for &(slot, j) in &self.unknowns {
+            if let Some(v) = z.get(j) {
+                p[slot] = *v;
+            }
+        }
+        p
+    }
+}
+
+/// A compiled function of a point: output 0 is the value, output `1 + i` the
+/// derivative with respect to input `grad_slots[i]`.
+#[derive(Debug)]
+pub struct PointFn {
+    pub tape: Tape,
+    pub layout: Layout,
+    pub grad_slots: Vec<usize>,
+    pub settings: Vec<f64>,
+    pub params: ArcParams,
+}
+
+impl PointFn {
+    fn fill(&self, t: f64, y: &[f64], z: &[f64], p: Option<&[f64]>, h: f64, inp: &mut [f64]) {
+        let l = &self.layout;
+        inp[..l.ns].copy_from_slice(&self.settings);
+        let zk = z.len().min(l.k);
+        inp[l.z0()..l.z0() + zk].copy_from_slice(&z[..zk]);
+        inp[l.t()] = t;
+        inp[l.y0()..l.p0()].copy_from_slice(&y[..l.dim]);
+        match p {
+            Some(p) => inp[l.p0()..l.h()].copy_from_slice(&p[..l.np]),
+            None => {
+                let p = self.params.at(z);
+                inp[l.p0()..l.h()].copy_from_slice(&p);
+            }
+        }
+        inp[l.h()] = h;
+    }
+
+    /// Value at a point of the trajectory, with the Hamiltonian `h` there.
+    pub fn value(&self, t: f64, y: &[f64], z: &[f64], h: f64) -> f64 {
+        let mut inp = vec![0.0; self.layout.len()];
+        self.fill(t, y, z, None, h, &mut inp);
+        self.tape.eval1(&inp)
+    }
+
+    /// Every output (no partials: a function compiled with several values).
+    pub fn values(&self, t: f64, y: &[f64], z: &[f64], h: f64, out: &mut [f64]) {
+        let mut inp = vec![0.0; self.layout.len()];
+        self.fill(t, y, z, None, h, &mut inp);
+        self.tape.eval(&inp, out);
+    }
+
+    /// Value and partials (added into `d`, which the caller zeroed).
+    pub fn eval(&self, t: f64, y: &[f64], z: &[f64], d: Option<&mut ConditionPartials<'_>>) -> f64 {
+        let mut inp = vec![0.0; self.layout.len()];
+        self.fill(t, y, z, None, f64::NAN, &mut inp);
+        let mut out = vec![0.0; self.tape.len_outputs()];
+        self.tape.eval(&inp, &mut out);
+        if let Some(d) = d {
+            for (i, &slot) in self.grad_slots.iter().enumerate() {
+                let g = out[i + 1];
+                match self.layout.slot(slot) {
+                    Slot::T => d.t += g,
+                    Slot::Y(j) => d.y[j] += g,
+                    Slot::Unknown(j) => d.z[j] += g,
+                    Slot::P(j) => {
+                        for &(ps, zj) in &self.params.unknowns {
+                            if ps == j {
+                                d.z[zj] += g;
+                            }
+                        }
+                    }
+                    Slot::Setting(_) | Slot::H => {}
+                }
+            }
+        }
+        out[0]
+    }
+}
+
+/// The closed-loop Hamiltonian of an arc's model as a term of a condition.
+/// Its gradient with respect to `y` is the canonical one,
+/// `dH/dx = -lambda'`, `dH/dlambda = x'`, read off the generated right-hand
+/// side: exact when the control law maximizes H (stationary interior laws, or
+/// bang laws away from their switches), which is what every arc that ends at a
+/// free time uses. The independent variable is taken not to appear explicitly
+/// (the models of this round are autonomous; time-dependent inputs enter
+/// through `p`).
+pub struct HamiltonianTerm {
+    pub model: &'static dyn Model,
+    pub params: ArcParams,
+}
+
+impl HamiltonianTerm {
+    pub fn eval(&self, t: f64, y: &[f64], z: &[f64], d: Option<&mut ConditionPartials<'_>>) -> f64 {
+        let p = self.params.at(z);
+        let h = self.model.hamiltonian(t, y, &p);
+        if let Some(d) = d {
+            let n = self.model.n_states();
+            let mut f = vec![0.0; y.len()];
+            self.model.rhs(t, y, &p, &mut f);
+            for j in 0..n {
+                d.y[j] += -f[n + j];
+                d.y[n + j] += f[j];
+            }
+        }
+        h
+    }
+}
+
+/// An event surface given by an expression of the arc's variables.
+pub struct ExprEvent {
+    pub value: PointFn,
+    /// Tape of value and partials (`grad_slots` of `value` apply).
+    pub gradient: PointFn,
+    buffers: Mutex<(Vec<f64>, Vec<f64>)>,
+}
+
+impl ExprEvent {
+    pub fn new(value: PointFn, gradient: PointFn) -> Self {
+        let (n, m) = (gradient.layout.len(), gradient.tape.len_outputs());
+        ExprEvent {
+            value,
+            gradient,
+            buffers: Mutex::new((vec![0.0; n], vec![0.0; m])),
+        }
+    }
+
+    fn run(&self, t: f64, y: &[f64], p: &[f64], mut each: impl FnMut(Slot, f64)) -> f64 {
+        let mut guard = match self.buffers.lock() {
+            Ok(g) => g,
+            Err(e) => e.into_inner(),
+        };
+        let (inp, out) = &mut *guard;
+        self.gradient.fill(t, y, &[], Some(p), f64::NAN, inp);
+        self.gradient.tape.eval(inp, out);
+        for (i, &slot) in self.gradient.grad_slots.iter().enumerate() {
+            each(self.gradient.layout.slot(slot), out[i + 1]);
+        }
+        out[0]
+    }
+}
+
+impl EventFunction for ExprEvent {
+    fn value(&self, t: f64, y: &[f64], p: &[f64]) -> f64 {
+        let mut guard = match self.buffers.lock() {
+            Ok(g) => g,
+            Err(e) => e.into_inner(),
+        };
+        let (inp, _) = &mut *guard;
+        self.value.fill(t, y, &[], Some(p), f64::NAN, inp);
+        self.value.tape.eval1(inp)
+    }
+
+    fn gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64 {
+        grad.fill(0.0);
+        let mut dt = 0.0;
+        self.run(t, y, p, |s, g| match s {
+            Slot::T => dt += g,
+            Slot::Y(j) => grad[j] += g,
+            _ => {}
+        });
+        dt
+    }
+
+    fn param_gradient(&self, t: f64, y: &[f64], p: &[f64], grad: &mut [f64]) -> bool {
+        grad.fill(0.0);
+        self.run(t, y, p, |s, g| {
+            if let Slot::P(j) = s {
+                grad[j] += g
+            }
+        });
+        true
+    }
+}
+
+/// A junction given by expressions: `y+ = J(t, y-, z)`, with exact Jacobians.
+pub struct ExprJunction {
+    /// Outputs: `y+` (`out_dim`), then the partials of each output with
+    /// respect to `grad_slots`.
+    pub map: PointFn,
+    pub out_dim: usize,
+}
+
+impl Junction for ExprJunction {
+    fn output_dim(&self, _input_dim: usize) -> usize {
+        self.out_dim
+    }
+
+    fn apply(&self, t: f64, y: &[f64], z: &[f64], out: &mut [f64]) {
+        let mut inp = vec![0.0; self.map.layout.len()];
+        self.map.fill(t, y, z, None, f64::NAN, &mut inp);
+        let mut all = vec![0.0; self.map.tape.len_outputs()];
+        self.map.tape.eval(&inp, &mut all);
+        out.copy_from_slice(&all[..self.out_dim]);
+    }
+
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        jy: &mut [f64],
+        jt: &mut [f64],
+        jz: &mut [f64],
+    ) {
+        let (n_in, k) = (y.len(), z.len());
+        let mut inp = vec![0.0; self.map.layout.len()];
+        self.map.fill(t, y, z, None, f64::NAN, &mut inp);
+        let mut all = vec![0.0; self.map.tape.len_outputs()];
+        self.map.tape.eval(&inp, &mut all);
+        jy.fill(0.0);
+        jt.fill(0.0);
+        jz.fill(0.0);
+        let g = self.map.grad_slots.len();
+        for row in 0..self.out_dim {
+            for (i, &slot) in self.map.grad_slots.iter().enumerate() {
+                let v = all[self.out_dim + row * g + i];
+                match self.map.layout.slot(slot) {
+                    Slot::T => jt[row] += v,
+                    Slot::Y(j) => jy[row * n_in + j] += v,
+                    Slot::Unknown(j) => jz[row * k + j] += v,
+                    Slot::P(j) => {
+                        for &(ps, zj) in &self.map.params.unknowns {
+                            if ps == j {
+                                jz[row * k + zj] += v;
+                            }
+                        }
+                    }
+                    Slot::Setting(_) | Slot::H => {}
+                }
+            }
+        }
+    }
+}

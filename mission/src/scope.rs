@@ -1,0 +1,287 @@
+//! Where a mission's expressions are read: the file they come from (for
+//! messages) and the names they may use (for lowering into the graph).
+//!
+//! A [`Scope`] is a codegen graph whose symbols are the slots of an input
+//! vector, plus the namespace that says which names exist. Names resolve in
+//! this order: the model's variables (independent, states, costates,
+//! parameters), then the unknowns (where the context allows them), then the
+//! settings.
+
+use std::collections::HashMap;
+
+use costate_codegen::model::lower::Value;
+use costate_codegen::model::namespace::{lower_expr, Namespace};
+use costate_codegen::model::parse::{line_column, parse_expr_str};
+use costate_codegen::model::spec::{BinOp, Expr, Shape};
+use costate_codegen::{ExprId, Graph, Sym, SymKind, Vec3};
+use costate_runtime::Model;
+
+use crate::error::line_of;
+use crate::spec::Text;
+use crate::tape::Tape;
+use crate::MissionError;
+
+/// The mission file's name and text.
+#[derive(Debug, Clone)]
+pub struct Source {
+    pub file: String,
+    pub text: String,
+}
+
+impl Source {
+    /// Line of a declared item in the file (0 for items built in Rust).
+    pub fn line(&self, t: &Text) -> usize {
+        let span = t.span();
+        if span.end == 0 {
+            0
+        } else {
+            line_of(&self.text, span.start)
+        }
+    }
+
+    pub fn error(&self, t: &Text, item: &str, message: impl Into<String>) -> MissionError {
+        MissionError::at(&self.file, self.line(t), item, message)
+    }
+
+    /// Parses an expression; `a = b` is read as `a - (b)`.
+    pub fn parse(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
+        let text = t.get_ref();
+        let at = |e: costate_codegen::model::parse::TextError| {
+            let line = self.line(t);
+            MissionError::at(
+                &self.file,
+                if line > 0 { line + e.line - 1 } else { 0 },
+                item,
+                format!("`{}`: {}", short(text), e.message),
+            )
+        };
+        let bytes = text.as_bytes();
+        let eqs: Vec<usize> = (0..bytes.len()).filter(|&i| bytes[i] == b'=').collect();
+        if eqs.len() > 1 {
+            return Err(self.error(
+                t,
+                item,
+                format!(
+                    "`{}`: at most one `=` (write `lhs = rhs` or an expression equal to zero)",
+                    short(text)
+                ),
+            ));
+        }
+        if let Some(&i) = eqs.first() {
+            let (lhs, rhs) = (&text[..i], &text[i + 1..]);
+            let lhs = parse_expr_str(lhs).map_err(at)?;
+            let rhs = parse_expr_str(rhs).map_err(at)?;
+            let loc = lhs.loc();
+            return Ok(Expr::Binary {
+                op: BinOp::Sub,
+                lhs: Box::new(lhs),
+                rhs: Box::new(rhs),
+                op_loc: loc,
+            });
+        }
+        parse_expr_str(text).map_err(at)
+    }
+}
+
+/// At most 80 characters of `s`, for messages that echo input.
+pub fn short(s: &str) -> String {
+    if s.chars().count() <= 80 {
+        s.to_string()
+    } else {
+        let head: String = s.chars().take(77).collect();
+        format!("{head}...")
+    }
+}
+
+/// A graph whose symbols are input slots, with the names that reach them.
+pub struct Scope {
+    pub g: Graph,
+    ns: Namespace,
+    env: HashMap<String, Value>,
+    slot: HashMap<Sym, usize>,
+    pub n_inputs: usize,
+    /// Names that exist but may not be used here, with the reason.
+    forbidden: HashMap<String, String>,
+}
+
+impl Scope {
+    pub fn new(owner: impl Into<String>) -> Self {
+        Scope {
+            g: Graph::new(),
+            ns: Namespace::new(owner),
+            env: HashMap::new(),
+            slot: HashMap::new(),
+            n_inputs: 0,
+            forbidden: HashMap::new(),
+        }
+    }
+
+    /// Declares a scalar name reading the next input slot; returns the slot.
+    pub fn scalar(&mut self, name: &str, kind: SymKind) -> usize {
+        let slot = self.n_inputs;
+        let e = self.g.symbol(name, kind);
+        let s = self.g.sym_of(e).expect("a symbol");
+        self.slot.insert(s, slot);
+        self.n_inputs += 1;
+        self.ns.declare(name, Shape::Scalar);
+        self.env.insert(name.to_string(), Value::Scalar(e));
+        slot
+    }
+
+    /// Declares a 3-vector name reading the next three slots.
+    pub fn vector(&mut self, name: &str, kind: SymKind) -> usize {
+        let first = self.n_inputs;
+        let c = [0, 1, 2].map(|i| {
+            let e = self.g.symbol(&format!("{name}[{i}]"), kind);
+            let s = self.g.sym_of(e).expect("a symbol");
+            self.slot.insert(s, first + i);
+            e
+        });
+        self.n_inputs += 3;
+        self.ns.declare(name, Shape::Vector3);
+        self.env.insert(name.to_string(), Value::Vector(Vec3(c)));
+        first
+    }
+
+    /// Declares a name that exists here but may not be used (`H` in a target).
+    pub fn forbid(&mut self, name: &str, why: &str) {
+        self.forbidden.insert(name.to_string(), why.to_string());
+        if !self.ns.contains(name) {
+            self.ns.declare(name, Shape::Scalar);
+            let nan = self.g.constant(f64::NAN);
+            self.env.insert(name.to_string(), Value::Scalar(nan));
+        }
+    }
+
+    /// Declares the variables of `model` (independent, y slots, p slots) in
+    /// the layout `[t, y..., p...]` starting at the next slot.
+    pub fn model(&mut self, model: &dyn Model) {
+        self.scalar(model.independent(), SymKind::Independent);
+        for kind in [SymKind::State, SymKind::Costate] {
+            for s in model.states() {
+                let name = if kind == SymKind::State {
+                    s.name
+                } else {
+                    s.costate
+                };
+                match s.shape {
+                    costate_runtime::model::Shape::Scalar => self.scalar(name, kind),
+                    costate_runtime::model::Shape::Vector3 => self.vector(name, kind),
+                };
+            }
+        }
+        for q in model
+            .parameters()
+            .iter()
+            .filter(|q| q.kind == costate_runtime::model::ParamKind::Constant)
+            .chain(
+                model
+                    .parameters()
+                    .iter()
+                    .filter(|q| q.kind == costate_runtime::model::ParamKind::Input),
+            )
+        {
+            match q.shape {
+                costate_runtime::model::Shape::Scalar => self.scalar(q.name, SymKind::Param),
+                costate_runtime::model::Shape::Vector3 => self.vector(q.name, SymKind::Param),
+            };
+        }
+    }
+
+    /// Reads `t` as a scalar expression of this scope's names.
+    pub fn scalar_expr(
+        &mut self,
+        src: &Source,
+        t: &Text,
+        item: &str,
+    ) -> Result<ExprId, MissionError> {
+        match self.expr(src, t, item)? {
+            Value::Scalar(e) => Ok(e),
+            Value::Vector(_) => Err(src.error(
+                t,
+                item,
+                format!(
+                    "`{}` is a 3-vector; a scalar is needed here",
+                    short(t.get_ref())
+                ),
+            )),
+        }
+    }
+
+    /// Reads `t` as an expression of this scope's names.
+    pub fn expr(&mut self, src: &Source, t: &Text, item: &str) -> Result<Value, MissionError> {
+        let e = src.parse(t, item)?;
+        if let Some((name, why)) = first_forbidden(&e, &self.forbidden) {
+            return Err(src.error(t, item, format!("`{name}` cannot be used here: {why}")));
+        }
+        if let Err(errors) = self.ns.check(&e) {
+            let first = &errors[0];
+            let (line, _) = line_column(first.loc.start);
+            let base = src.line(t);
+            return Err(MissionError::at(
+                &src.file,
+                if base > 0 {
+                    base + line.saturating_sub(1)
+                } else {
+                    0
+                },
+                item,
+                format!("`{}`: {}", short(t.get_ref()), first.message),
+            ));
+        }
+        Ok(lower_expr(&mut self.g, &self.env, &e))
+    }
+
+    /// Whether `e` depends on any input slot in `slots`.
+    pub fn depends_on_slots(&self, e: ExprId, slots: std::ops::Range<usize>) -> bool {
+        self.g
+            .free_symbols(e)
+            .into_iter()
+            .any(|s| slots.contains(&self.slot[&s]))
+    }
+
+    /// The symbol reading input `slot`, if one was declared.
+    pub fn sym_at(&self, slot: usize) -> Option<Sym> {
+        self.slot.iter().find(|(_, &k)| k == slot).map(|(s, _)| *s)
+    }
+
+    /// `d e / d input[slot]` (zero when the slot is not used).
+    pub fn derivative(&mut self, e: ExprId, slot: usize) -> ExprId {
+        match self.sym_at(slot) {
+            Some(s) => self.g.derivative(e, s),
+            None => self.g.constant(0.0),
+        }
+    }
+
+    /// Compiles `roots` to a tape over this scope's inputs.
+    pub fn tape(&self, roots: &[ExprId]) -> Tape {
+        Tape::new(&self.g, roots, &|s| self.slot[&s])
+    }
+
+    /// The value of a name declared in this scope.
+    pub fn value(&self, name: &str) -> Option<Value> {
+        self.env.get(name).copied()
+    }
+}
+
+fn first_forbidden(e: &Expr, forbidden: &HashMap<String, String>) -> Option<(String, String)> {
+    let mut stack = vec![e];
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Name(n) => {
+                if let Some(why) = forbidden.get(&n.text) {
+                    return Some((n.text.clone(), why.clone()));
+                }
+            }
+            Expr::Number { .. } => {}
+            Expr::Neg { arg, .. } => stack.push(arg),
+            Expr::Binary { lhs, rhs, .. } => {
+                stack.push(lhs);
+                stack.push(rhs);
+            }
+            Expr::Call { args, .. } | Expr::Vector { items: args, .. } => stack.extend(args),
+            Expr::Index { base, .. } => stack.push(base),
+        }
+    }
+    None
+}
