@@ -136,7 +136,19 @@ impl Mission {
             Some((name, from, to)) => self.continue_along(name, *from, *to, opts)?,
             None => {
                 let plan = self.plan()?;
-                let (o, z) = self.solve_once(&plan, None, opts);
+                let (mut o, mut z) = self.solve_once(&plan, None, opts);
+                if !o.converged && opts.newton.max_step.is_infinite() {
+                    // Globalization: a full Newton step from a poor guess can
+                    // leave the basin; retry with a trust bound on the scaled
+                    // step and a longer budget.
+                    let mut bounded = opts.clone();
+                    bounded.newton.max_step = 1.0;
+                    bounded.newton.max_iterations = opts.newton.max_iterations.max(100);
+                    let (o2, z2) = self.solve_once(&plan, None, &bounded);
+                    if o2.converged {
+                        (o, z) = (o2, z2);
+                    }
+                }
                 match (&self.spec.continuation, o.converged, opts.auto_continue) {
                     (Some(c), false, true)
                         if self.settings.get(c.setting.get_ref()) != Some(c.from) =>

@@ -7,7 +7,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use costate_models::missions::max_radius::MaxRadius;
+use costate_models::missions;
 use costate_runtime::integrate::Options;
 use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
@@ -47,8 +47,14 @@ fn main() {
     let budget = Duration::from_millis(600);
     println!("max-radius benchmarks, model: generated polar_mass\n");
 
-    let mission = MaxRadius::new(model);
-    let (outcome, _, z) = mission.run().expect("mission set-up");
+    let mission = missions::load("max-radius").expect("max-radius loads");
+    let solution = mission.solve_full().expect("mission set-up");
+    let (outcome, z) = (solution.outcome, solution.z);
+    let plan = mission.mission.plan().expect("max-radius builds");
+    let n_unknowns = z.len();
+    let mut guess = z.clone();
+    guess[..plan.n_declared].copy_from_slice(&plan.guess);
+    plan.start_multipliers(&mut guess);
     assert!(outcome.converged, "{}", outcome.report);
     let mut y0 = vec![0.0; 10];
     let slots: Vec<usize> = [
@@ -250,23 +256,25 @@ fn main() {
     }
 
     println!(
-        "\nNewton Jacobian (4 x 4), integrated partials vs central differences (h = 1e-6 relative)"
+        "\nNewton Jacobian ({n} x {n}), integrated partials vs central differences (h = 1e-6 relative)",
+        n = n_unknowns
     );
     println!(
         "{:<10} {:>16} {:>16} {:>8} {:>18}",
         "at", "integrated (us)", "differences (us)", "ratio", "max rel. diff."
     );
     for (label, point) in [
-        ("guess", mission.settings.guess.to_vec()),
+        ("guess", guess.clone()),
         ("solution", z.clone()),
     ] {
-        let mut sys = mission.system().unwrap();
-        let mut r = [0.0; 4];
-        let mut ji = [0.0; 16];
+        let mut sys = plan.system(PartialsMode::Integrated);
+        let k = n_unknowns;
+        let mut r = vec![0.0; k];
+        let mut ji = vec![0.0; k * k];
         let t_int = time(budget, || {
             sys.evaluate(&point, &mut r, Some(&mut ji)).unwrap()
         });
-        let mut jd = [0.0; 16];
+        let mut jd = vec![0.0; k * k];
         let t_fd = time(budget, || {
             sys.evaluate(&point, &mut r, None).unwrap();
             sys.jacobian_by_differences(&point, 1e-6, &mut jd).unwrap()
@@ -302,10 +310,13 @@ fn main() {
             },
         ),
     ] {
-        let mut m = MaxRadius::new(model);
-        m.partials = mode;
-        let (o, sys, _) = m.run().unwrap();
-        let t = time(budget, || m.run().unwrap());
+        let mut m = mission.clone();
+        m.set_partials(mode);
+        m.options.table = false;
+        let o = m.solve_full().unwrap().outcome;
+        let mut sys = plan.system(mode);
+        let _ = costate_runtime::newton::solve(&mut sys, &guess, &m.options.newton);
+        let t = time(budget, || m.solve_full().unwrap());
         let b = *base.get_or_insert(t);
         println!(
             "{:<26} {:>6} {:>7} {:>12.3} {:>10.2} {:>14}",
@@ -322,20 +333,31 @@ fn main() {
         );
     }
 
-    println!("\nrobustness: 20 guesses, each unknown of the solution scaled by 1 + U(-a, a), splitmix64 seed 20261213");
+    println!("\nrobustness: 200 guesses of the five costates, splitmix64 seed 20261213 (direct solve, then the declared continuation in tf if it fails; multipliers by least squares)");
     println!(
-        "{:<6} {:>22} {:>18}",
-        "a", "same solution (of 20)", "mean Newton steps"
+        "{:<34} {:>24} {:>18}",
+        "guesses", "same solution (of 200)", "mean Newton steps"
     );
-    for amplitude in [0.2, 0.5, 1.0] {
+    let names: Vec<String> = outcome.unknowns.iter().map(|(n, _)| n.clone()).collect();
+    let cases: [(&str, Box<dyn Fn(f64, f64) -> f64>); 4] = [
+        ("solution x (1 + U(-0.2, 0.2))", Box::new(|zi: f64, u: f64| zi * (1.0 + 0.2 * (2.0 * u - 1.0)))),
+        ("solution x (1 + U(-0.5, 0.5))", Box::new(|zi: f64, u: f64| zi * (1.0 + 0.5 * (2.0 * u - 1.0)))),
+        ("solution x (1 + U(-1, 1))", Box::new(|zi: f64, u: f64| zi * (1.0 + (2.0 * u - 1.0)))),
+        ("broad box U(-3, 3) each", Box::new(|_zi: f64, u: f64| 6.0 * u - 3.0)),
+    ];
+    for (label, draw) in &cases {
         let mut rng = SplitMix(20261213);
         let (mut ok, mut steps) = (0, 0);
-        for _ in 0..20 {
-            let mut m = MaxRadius::new(model);
-            for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
-                *g = zi * (1.0 + amplitude * (2.0 * rng.next() - 1.0));
-            }
-            let (o, _, _) = m.run().unwrap();
+        for _ in 0..200 {
+            let mut m = mission.clone();
+            m.options.table = false;
+            let sets: Vec<(String, f64)> = names
+                .iter()
+                .zip(&z)
+                .map(|(n, zi)| (n.clone(), if n == "lam_theta0" { 0.0 } else { draw(*zi, rng.next()) }))
+                .collect();
+            m.set_all(&sets).unwrap();
+            let o = m.solve_full().unwrap().outcome;
             if o.converged
                 && (o.figure("r_tf").unwrap() - outcome.figure("r_tf").unwrap()).abs() < 1e-9
             {
@@ -344,8 +366,8 @@ fn main() {
             }
         }
         println!(
-            "{:<6} {:>22} {:>18.1}",
-            amplitude,
+            "{:<34} {:>24} {:>18.1}",
+            label,
             ok,
             steps as f64 / ok.max(1) as f64
         );

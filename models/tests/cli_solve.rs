@@ -89,7 +89,7 @@ fn bad_command_lines_are_clear_errors() {
     for (args, needle) in [
         (
             vec!["solve", "max-radius", "--set", "bogus=1"],
-            "no parameter `bogus`",
+            "no setting `bogus`",
         ),
         (
             vec!["solve", "max-radius", "--set", "thrust=abc"],
@@ -100,8 +100,16 @@ fn bad_command_lines_are_clear_errors() {
         (vec!["solve", "max-radius", "--set", "thrust"], "NAME=VALUE"),
         (
             vec!["solve", "max-radius", "--set", "m0=-1"],
-            "m0 must be positive",
+            "setting `m0` = -1 is outside its range",
         ),
+        (vec!["solve", "max-radius", "--set", "thrust=1e300"], "setting `thrust`"),
+        (vec!["solve", "max-radius", "--set", "tf=4", "--set", "tf=5"], "given twice"),
+        (vec!["solve", "max-radius", "--tolerance", "0"], "tolerance"),
+        (vec!["solve", "max-radius", "--tolerance", "NaN"], "tolerance"),
+        (vec!["solve", "max-radius", "--max-step", "0"], "step cap"),
+        (vec!["solve", "max-radius", "--max-iterations", "0"], "iteration limit"),
+        (vec!["solve", "max-radius", "--continue", "tf=3.32"], "NAME=FROM:TO"),
+        (vec!["solve", "max-radius", "--set", "rtol=0"], "setting `rtol`"),
         (vec!["solve", "no-such-mission"], "unknown mission"),
     ] {
         let o = costate(&args);

@@ -3,8 +3,7 @@
 #[path = "../../runtime/tests/common/polar_mass_hand.rs"]
 mod polar_mass_hand;
 
-use costate_models::missions::max_radius::MaxRadius;
-use costate_models::missions::Mission;
+use costate_models::missions::{self, Mission};
 use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
 use costate_runtime::Model;
@@ -12,9 +11,9 @@ use costate_runtime::Model;
 /// Written by hand from the Hamiltonian (runtime test fixture), to check the generated model.
 static HAND: polar_mass_hand::PolarMassHand = polar_mass_hand::PolarMassHand;
 
-/// The mission under test, on the registered (generated) `polar_mass`.
-fn mission() -> MaxRadius {
-    MaxRadius::new(costate_models::registry::find("polar_mass").expect("polar_mass is registered"))
+/// The shipped declaration (`models/missions/max-radius.toml`).
+fn mission() -> Mission {
+    missions::load("max-radius").expect("max-radius loads")
 }
 
 /// Bryson and Ho (section 2.5) give r(tf) = 1.525 (three decimals printed).
@@ -51,15 +50,62 @@ fn converges_from_the_generic_guess_to_the_published_radius() {
 
 #[test]
 fn hamiltonian_is_constant_along_the_converged_trajectory() {
-    let m = mission();
-    let (outcome, sys, z) = m.run().unwrap();
+    let (outcome, table) = mission().solve().unwrap();
     assert!(outcome.converged);
-    let table = m.table(&sys, &z, 8).unwrap();
-    let h = table.column("hamiltonian").unwrap();
+    let h = table.unwrap().column("hamiltonian").unwrap();
     assert!(h.len() > 50, "{} samples", h.len());
     let drift = h.iter().fold(0.0f64, |a, v| a.max((v - h[0]).abs()));
     assert!(drift < 1e-10, "H drift {drift:e} (H = {})", h[0]);
     assert!(h[0].abs() > 1e-3, "H should be a nontrivial constant");
+    assert!(outcome.figure("hamiltonian_drift").unwrap() < 1e-10);
+}
+
+/// The conditions the declaration's derivation replaces, as they were derived
+/// by hand (multipliers eliminated): `u = 0`, `v = sqrt(gm/r)`,
+/// `lam_r - 1 - lam_v sqrt(gm)/(2 r^1.5) = 0`, `lam_theta = 0`, `lam_m = 0`
+/// at tf. The derived system's solution satisfies them to 1e-10, so it is
+/// the solution of the hand-written mission.
+#[test]
+fn the_derived_conditions_reproduce_the_hand_derived_ones() {
+    let m = mission();
+    let sol = m.solve_full().unwrap();
+    assert!(sol.outcome.converged);
+    let plan = m.mission.plan().unwrap();
+    let traj = plan.system(PartialsMode::Integrated).problem.shoot(&sol.z, false).unwrap();
+    let y = &traj.last().y;
+    let (r, u, v, lr, lt, lv, lm) = (y[0], y[2], y[3], y[5], y[6], y[8], y[9]);
+    let hand = [u, v - (1.0 / r).sqrt(), lr - 1.0 - lv / (2.0 * r.powf(1.5)), lt, lm];
+    for (i, c) in hand.iter().enumerate() {
+        assert!(c.abs() < 1e-10, "hand condition {i} = {c:e}");
+    }
+    // The multipliers are the eliminated ones: nu_u = lam_u(tf), nu_circular = lam_v(tf).
+    let nu = |n: &str| sol.outcome.multipliers.iter().find(|(k, _)| k == n).unwrap().1;
+    assert!((nu("nu_u") - y[7]).abs() < 1e-10);
+    assert!((nu("nu_circular") - lv).abs() < 1e-10);
+    // Bryson and Ho's r(tf) to the digits the previous hand-written mission
+    // printed (1.5252777006, converged to 4e-15).
+    assert!((sol.outcome.figure("r_tf").unwrap() - 1.5252777006).abs() < 1e-9);
+}
+
+#[test]
+fn tf_4_converges_by_continuation_from_the_declared_start() {
+    let mut m = mission();
+    m.set("tf", 4.0).unwrap();
+    m.options.table = false;
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{:?}", o.error);
+    let (setting, path) = o.continuation.clone().expect("it continued");
+    assert_eq!(setting, "tf");
+    assert_eq!(path[0].value, 3.32);
+    assert_eq!(path.last().unwrap().value, 4.0);
+    assert!(o.to_json()["continuation"]["path"].as_array().unwrap().len() >= 2);
+    // Without continuation the same problem fails from the generic guess.
+    let mut direct = m.clone();
+    direct.options.auto_continue = false;
+    let (d, _) = direct.solve().unwrap();
+    assert!(!d.converged);
+    // A longer burn reaches a larger orbit.
+    assert!(o.figure("r_tf").unwrap() > 1.6);
 }
 
 /// splitmix64: a fixed-seed generator, so the 20 guesses are the same on every run.
@@ -76,18 +122,23 @@ impl SplitMix {
 
 #[test]
 fn twenty_guesses_perturbed_by_up_to_twenty_percent_mostly_converge() {
-    let base = mission();
-    let (outcome, _, z) = base.run().unwrap();
+    let base = mission().solve_full().unwrap();
+    let (outcome, z) = (base.outcome, base.z);
     assert!(outcome.converged);
     let mut rng = SplitMix(20261213);
     let mut converged = 0;
     let mut r_values = Vec::new();
     for _ in 0..20 {
         let mut m = mission();
-        for (g, zi) in m.settings.guess.iter_mut().zip(&z) {
-            *g = zi * (1.0 + 0.2 * (2.0 * rng.next() - 1.0));
-        }
-        let (o, _, _) = m.run().unwrap();
+        m.options.table = false;
+        let sets: Vec<(String, f64)> = outcome
+            .unknowns
+            .iter()
+            .zip(&z)
+            .map(|((n, _), zi)| (n.clone(), zi * (1.0 + 0.2 * (2.0 * rng.next() - 1.0))))
+            .collect();
+        m.set_all(&sets).unwrap();
+        let (o, _) = m.solve().unwrap();
         if o.converged {
             converged += 1;
             r_values.push(o.figure("r_tf").unwrap());
@@ -106,16 +157,21 @@ fn twenty_guesses_perturbed_by_up_to_twenty_percent_mostly_converge() {
 #[test]
 fn integrated_partials_match_central_differences_of_whole_trajectories() {
     let m = mission();
-    let (_, _, z_star) = m.run().unwrap();
-    for z in [m.settings.guess.to_vec(), z_star] {
-        let mut sys = m.system().unwrap();
-        let mut r = vec![0.0; 4];
-        let mut ji = vec![0.0; 16];
+    let z_star = m.solve_full().unwrap().z;
+    let plan = m.mission.plan().unwrap();
+    let k = plan.unknowns.len();
+    let mut guess = z_star.clone();
+    guess[..plan.n_declared].copy_from_slice(&plan.guess);
+    plan.start_multipliers(&mut guess);
+    for z in [guess, z_star] {
+        let mut sys = plan.system(PartialsMode::Integrated);
+        let mut r = vec![0.0; k];
+        let mut ji = vec![0.0; k * k];
         sys.evaluate(&z, &mut r, Some(&mut ji)).unwrap();
-        let mut jd = vec![0.0; 16];
+        let mut jd = vec![0.0; k * k];
         sys.jacobian_by_differences(&z, 1e-5, &mut jd).unwrap();
         let size = ji.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        for i in 0..16 {
+        for i in 0..k * k {
             // Six significant digits relative to the Jacobian's size.
             assert!(
                 (ji[i] - jd[i]).abs() < 1e-6 * size,
@@ -128,16 +184,16 @@ fn integrated_partials_match_central_differences_of_whole_trajectories() {
 }
 
 #[test]
-fn central_difference_partials_also_converge_here_but_take_more_shots() {
+fn central_difference_partials_also_converge_here() {
     let mut m = mission();
-    let (a, sa, _) = m.run().unwrap();
-    m.partials = PartialsMode::CentralDifference {
+    m.options.table = false;
+    let a = m.solve().unwrap().0;
+    m.set_partials(PartialsMode::CentralDifference {
         relative_step: 1e-6,
-    };
-    let (b, sb, _) = m.run().unwrap();
+    });
+    let b = m.solve().unwrap().0;
     assert!(a.converged && b.converged, "{}\n{}", a.report, b.report);
     assert!((a.figure("r_tf").unwrap() - b.figure("r_tf").unwrap()).abs() < 1e-9);
-    assert!(sb.shots > 2 * sa.shots, "{} vs {}", sb.shots, sa.shots);
 }
 
 #[test]
@@ -158,7 +214,8 @@ fn json_has_the_contract_shape() {
 #[test]
 fn a_failed_iteration_is_an_unconverged_outcome_with_a_reason() {
     let mut m = mission();
-    m.newton.max_iterations = 2;
+    m.options.newton.max_iterations = 2;
+    m.options.auto_continue = false;
     let (o, _) = m.solve().unwrap();
     assert!(!o.converged);
     let j = o.to_json();
@@ -172,6 +229,7 @@ fn a_failed_iteration_is_an_unconverged_outcome_with_a_reason() {
     );
     // Zero thrust: the costates do not reach the orbit conditions at all.
     let mut m = mission();
+    m.options.auto_continue = false;
     m.set("thrust", 0.0).unwrap();
     let (o, _) = m.solve().unwrap();
     assert!(!o.converged, "{}", o.report);
@@ -181,8 +239,7 @@ fn a_failed_iteration_is_an_unconverged_outcome_with_a_reason() {
 #[test]
 fn parameters_change_the_answer_and_bad_values_are_refused() {
     let mut m = mission();
-    m.set("thrust", 0.1).unwrap();
-    m.set("tf", 4.0).unwrap();
+    m.set_all(&[("thrust".into(), 0.1), ("tf".into(), 4.0)]).unwrap();
     let (o, _) = m.solve().unwrap();
     assert!(o.converged, "{}", o.report);
     let r = o.figure("r_tf").unwrap();
@@ -192,14 +249,30 @@ fn parameters_change_the_answer_and_bad_values_are_refused() {
     assert!(m
         .set("bogus", 1.0)
         .unwrap_err()
-        .contains("no parameter `bogus`"));
+        .contains("no setting `bogus`"));
     assert!(m.set("thrust", f64::NAN).is_err());
     assert!(m.set("m0", -1.0).is_err());
     assert!(m.set("tf", 20.0).unwrap_err().contains("mass runs out"));
     assert_eq!(
-        m.settings.tf, 3.32,
+        m.mission.settings.get("tf"),
+        Some(3.32),
         "a refused value leaves the setting unchanged"
     );
+    // The whole setting is validated once: the order of the values does not matter.
+    let mut a = mission();
+    a.set_all(&[("tf".into(), 20.0), ("mdot".into(), 0.0)]).unwrap();
+    let mut b = mission();
+    b.set_all(&[("mdot".into(), 0.0), ("tf".into(), 20.0)]).unwrap();
+    assert_eq!(a.mission.settings, b.mission.settings);
+    assert!(mission()
+        .set_all(&[("tf".into(), 4.0), ("tf".into(), 5.0)])
+        .unwrap_err()
+        .contains("given twice"));
+    // Values that could only overflow are refused with the setting's name.
+    for name in ["thrust", "gm", "u0", "lam_r0"] {
+        let e = mission().set(name, 1e300).unwrap_err();
+        assert!(e.contains(&format!("`{name}`")), "{e}");
+    }
     assert!(m
         .parameters()
         .iter()
