@@ -10,6 +10,7 @@ pub mod missions;
 pub mod orbital;
 pub mod polar;
 pub mod registry;
+pub mod sweep;
 
 /// The tutorial (`docs/tutorial.md`), included here so that `cargo test` compiles and runs its examples.
 #[doc = include_str!("../../docs/tutorial.md")]

@@ -5,7 +5,9 @@
 pub mod audit;
 pub mod eval;
 pub mod list;
+pub mod merge;
 pub mod solve;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -55,6 +57,10 @@ pub enum Command {
     Audit(audit::Args),
     /// Solve a mission's two-point boundary-value problem.
     Solve(solve::Args),
+    /// Solve a mission over a grid of settings (resumable, parallel, shardable).
+    Sweep(sweep::Args),
+    /// Join the results of a sweep's shards.
+    Merge(merge::Args),
 }
 
 /// Run a parsed command line.
@@ -64,5 +70,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Audit(a) => audit::run(a),
         Command::Solve(a) => solve::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Merge(a) => merge::run(a),
     }
 }

@@ -37,6 +37,15 @@ pub trait Mission {
     fn solve(&self) -> Result<(Outcome, Option<Table>), String>;
     /// Writes the trajectory table as CSV and an SVG plot into `dir`.
     fn write_outputs(&self, table: &Table, dir: &Path) -> Result<Vec<PathBuf>, String>;
+    /// Uses `unknowns` (a neighbouring solution, as in `Outcome::unknowns`) as
+    /// the initial guess. By convention every unknown's guess is a setting of
+    /// the unknown's name, so the default sets each one.
+    fn warm_start(&mut self, unknowns: &[(String, f64)]) -> Result<(), String> {
+        for (name, value) in unknowns {
+            self.set(name, *value)?;
+        }
+        Ok(())
+    }
 }
 
 /// Names of the missions `costate solve` knows.
