@@ -384,3 +384,52 @@ fn bad_command_lines_exit_2_before_solving() {
     }
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn plot_draws_one_curve_per_group_value() {
+    let root = scratch("plot");
+    reference(&root);
+    let dir = root.join("reference");
+    let svg = root.join("r_tf.svg");
+    let o = costate(&[
+        "plot",
+        dir.to_str().unwrap(),
+        "--x",
+        "tf",
+        "--y",
+        "r_tf",
+        "--group",
+        "thrust",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("5 curves, 45 points"));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(
+        text.contains("<svg") && text.contains("thrust = 0.145"),
+        "no legend"
+    );
+    // Curves are drawn 2 px wide (axes and ticks 1 px): 5 curves and their
+    // 5 legend samples, and a marker per point.
+    let wide = text
+        .split("<polyline")
+        .filter(|e| e.split('>').next().unwrap().contains("stroke-width=\"2\""))
+        .count();
+    assert_eq!(wide, 10);
+    assert_eq!(text.matches("<circle").count(), 45);
+    // Without --group, thrust varies too: the points are ambiguous.
+    let o = costate(&[
+        "plot",
+        dir.to_str().unwrap(),
+        "--x",
+        "tf",
+        "--y",
+        "r_tf",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--where"), "{}", stderr(&o));
+    let _ = std::fs::remove_dir_all(&root);
+}

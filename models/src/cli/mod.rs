@@ -6,6 +6,7 @@ pub mod audit;
 pub mod eval;
 pub mod list;
 pub mod merge;
+pub mod plot;
 pub mod solve;
 pub mod sweep;
 
@@ -61,6 +62,8 @@ pub enum Command {
     Sweep(sweep::Args),
     /// Join the results of a sweep's shards.
     Merge(merge::Args),
+    /// Plot a figure of a sweep's results against a setting (SVG).
+    Plot(plot::Args),
 }
 
 /// Run a parsed command line.
@@ -72,5 +75,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Solve(a) => solve::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => merge::run(a),
+        Command::Plot(a) => plot::run(a),
     }
 }

@@ -6,11 +6,12 @@
 //! process solves), [`descriptor`] (`DIR/sweep.json`, the sweep's identity),
 //! [`results`] (`DIR/results.jsonl`: append, validate, resume, sorted
 //! rewrite), [`solver`] (the one place that talks to the mission layer),
-//! [`progress`] (the bar), [`merge`].
+//! [`progress`] (the bar), [`merge`], [`plot`] (figures against settings).
 
 pub mod descriptor;
 pub mod grid;
 pub mod merge;
+pub mod plot;
 pub mod progress;
 pub mod results;
 pub mod shard;

@@ -76,11 +76,7 @@ impl Progress {
             "? left".to_string()
         };
         let width = 30;
-        let filled = if self.total == 0 {
-            width
-        } else {
-            width * self.done / self.total
-        };
+        let filled = (width * self.done).checked_div(self.total).unwrap_or(width);
         format!(
             "[{}{}] {}/{} points, {} failed, {:.1} points/s, {}, {} elapsed",
             "#".repeat(filled),
