@@ -29,11 +29,14 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A curve's points keyed by the order-preserving bits of x.
+type PointsByX = BTreeMap<u64, (f64, f64)>;
+
 /// The curves of `text` (results lines), and how many unconverged points
 /// were left out. A point must not be ambiguous: two points with the same x
 /// and group (another setting varies) are an error naming the settings to fix.
 pub fn curves(text: &str, spec: &Spec) -> Result<(Vec<Curve>, usize), String> {
-    let mut groups: BTreeMap<u64, (f64, BTreeMap<u64, (f64, f64)>)> = BTreeMap::new();
+    let mut groups: BTreeMap<u64, (f64, PointsByX)> = BTreeMap::new();
     let mut unconverged = 0;
     let mut names: Option<Vec<String>> = None;
     let mut seen = 0;
