@@ -29,6 +29,9 @@ use progress::Progress;
 use results::{Appender, Record};
 use shard::Shard;
 
+/// Most worker threads a sweep starts.
+pub const MAX_JOBS: usize = 1024;
+
 /// Why a sweep stopped: bad input (nothing was solved; exit 2) or a failure
 /// while running (exit 1; rerunning the command resumes).
 #[derive(Debug, Clone, PartialEq)]
@@ -151,7 +154,9 @@ pub fn run(opts: &Options) -> Result<Summary, Error> {
             .copied()
             .filter(|&l| grid.line(l).iter().any(|p| !done.contains_key(p)))
             .collect();
-        let jobs = opts.jobs.min(todo.len()).max(1);
+        // More threads than lines would idle; the cap keeps a typo such as
+        // `--jobs 100000` from exhausting the process's threads.
+        let jobs = opts.jobs.min(todo.len()).clamp(1, MAX_JOBS);
         if opts.progress {
             eprintln!(
                 "costate sweep {}: {points} points in {} lines{}, {resumed} already done, {jobs} jobs; results in {}",

@@ -180,7 +180,8 @@ pub fn truncate(path: &Path, len: u64) -> Result<(), String> {
 /// thread.
 pub struct Appender {
     path: PathBuf,
-    file: Mutex<File>,
+    file: File,
+    writing: Mutex<()>,
 }
 
 impl Appender {
@@ -192,7 +193,8 @@ impl Appender {
             .map_err(|e| format!("cannot open {} for appending: {e}", path.display()))?;
         Ok(Appender {
             path: path.to_path_buf(),
-            file: Mutex::new(file),
+            file,
+            writing: Mutex::new(()),
         })
     }
 
@@ -200,12 +202,18 @@ impl Appender {
         let mut buf = Vec::with_capacity(line.len() + 1);
         buf.extend_from_slice(line.as_bytes());
         buf.push(b'\n');
-        // A poisoned lock means another worker panicked mid-append; the file
-        // itself is still consistent (resume would cut a partial line).
-        let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
-        f.write_all(&buf)
-            .and_then(|_| f.sync_data())
-            .map_err(|e| format!("cannot append to {}: {e}", self.path.display()))
+        let err = |e: std::io::Error| format!("cannot append to {}: {e}", self.path.display());
+        // The lock keeps lines whole (`write_all` may take several writes);
+        // the sync happens outside it, so that one worker's fsync does not
+        // hold up another's write (concurrent syncs of one file also share
+        // the disk flush). A poisoned lock means another worker panicked
+        // mid-append; the file is still consistent (a resume cuts a partial
+        // last line).
+        {
+            let _whole = self.writing.lock().unwrap_or_else(|p| p.into_inner());
+            (&self.file).write_all(&buf).map_err(err)?;
+        }
+        self.file.sync_data().map_err(err)
     }
 }
 
