@@ -433,3 +433,31 @@ fn plot_draws_one_curve_per_group_value() {
     assert!(stderr(&o).contains("--where"), "{}", stderr(&o));
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn a_200_point_sweep_finishes_with_a_progress_bar() {
+    let root = scratch("200");
+    let dir = root.join("s");
+    let o = costate(&[
+        "sweep",
+        "max-radius",
+        "--set",
+        "thrust=0.12:0.16:20",
+        "--set",
+        "tf=3.0:3.6:10",
+        "--out",
+        dir.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    let last = err.lines().last().unwrap();
+    assert!(
+        last.starts_with("[##############################] 200/200 points, 0 failed, "),
+        "{err}"
+    );
+    assert!(last.contains("points/s, done"), "{last}");
+    assert_eq!(results(&dir).lines().count(), 200);
+    let _ = std::fs::remove_dir_all(&root);
+}
