@@ -151,3 +151,42 @@ impl Descriptor {
         format!("shard {} vs {}", shard(self), shard(other))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::grid::parse_axis;
+
+    #[test]
+    fn round_trips_and_compares_without_the_shard() {
+        let g = Grid::new(vec![
+            parse_axis("a=0.1,0.7").unwrap(),
+            parse_axis("b=3.0:3.6:7").unwrap(),
+        ])
+        .unwrap();
+        let d = Descriptor::new("m", &g, Some(Shard::parse("2/3").unwrap()));
+        let back = Descriptor::from_json(&serde_json::from_str(&d.to_json().to_string()).unwrap())
+            .unwrap();
+        assert_eq!(back, d);
+        let unsharded = Descriptor {
+            shard: None,
+            ..d.clone()
+        };
+        assert!(d.same_sweep(&unsharded) && d != unsharded);
+        assert!(d.difference(&unsharded).contains("shard"));
+        let g2 = Grid::new(vec![
+            parse_axis("a=0.1,0.8").unwrap(),
+            parse_axis("b=3.0:3.6:7").unwrap(),
+        ])
+        .unwrap();
+        let other = Descriptor::new("m", &g2, None);
+        assert!(!d.same_sweep(&other));
+        assert!(d.difference(&other).starts_with("a values"));
+        let mut bad = d.to_json();
+        bad["format"] = "something-else".into();
+        assert!(Descriptor::from_json(&bad).is_err());
+        bad = d.to_json();
+        bad["shard"]["index"] = 5.into();
+        assert!(Descriptor::from_json(&bad).is_err());
+    }
+}

@@ -259,3 +259,54 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<(), String> {
         format!("cannot write {}: {e}", path.display())
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sweep::grid::{parse_axis, Grid};
+
+    fn grid() -> Grid {
+        Grid::new(vec![
+            parse_axis("a=1,2").unwrap(),
+            parse_axis("b=0.1,0.2,0.3").unwrap(),
+        ])
+        .unwrap()
+    }
+
+    fn solve_object(x: f64) -> Value {
+        serde_json::json!({"mission": "m", "converged": true, "iterations": 3,
+            "residual_norm": 1e-14, "unknowns": {"z": x}, "figures": {"f": 2.0 * x}})
+    }
+
+    #[test]
+    fn lines_read_back_bit_for_bit_and_duplicates_are_checked() {
+        let g = grid();
+        // A value whose shortest decimal form needs all 17 digits.
+        let x = 0.1 + 0.2;
+        let text = line(solve_object(x), &g.settings(4));
+        let r = parse(&text, "m", &g).unwrap();
+        assert_eq!(r.point, 4);
+        assert_eq!(r.warm, Some(vec![("z".to_string(), x)]));
+        assert!(parse(&text, "other", &g).unwrap_err().contains("mission"));
+
+        let dir = std::env::temp_dir().join(format!("costate-results-unit-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.jsonl");
+        let other = line(solve_object(1.0), &g.settings(4));
+        std::fs::write(&path, format!("{text}\n{text}\n{}", &other[..10])).unwrap();
+        let l = load(&path, "m", &g, None).unwrap();
+        assert_eq!(l.records.len(), 1, "an identical duplicate counts once");
+        assert_eq!(l.partial_tail, 10);
+        assert_eq!(l.complete_len as usize, 2 * (text.len() + 1));
+        truncate(&path, l.complete_len).unwrap();
+        assert_eq!(std::fs::read(&path).unwrap().len(), 2 * (text.len() + 1));
+
+        std::fs::write(&path, format!("{text}\n{other}\n")).unwrap();
+        let e = load(&path, "m", &g, None).unwrap_err();
+        assert!(e.contains("line 2") && e.contains("twice"), "{e}");
+        let shard = crate::sweep::shard::Shard::parse("0/2").unwrap();
+        let e = load(&path, "m", &g, Some(shard)).unwrap_err();
+        assert!(e.contains("not in shard"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
