@@ -94,6 +94,7 @@ fn prepare(dir: &Path, wanted: &Descriptor) -> Result<File, String> {
     std::fs::create_dir_all(dir)
         .map_err(|e| format!("cannot create --out {}: {e}", dir.display()))?;
     let lock = lock(dir)?;
+    remove_stale_temporaries(dir);
     match Descriptor::read(dir)? {
         Some(d) if d == *wanted => {}
         Some(d) => {
@@ -117,6 +118,25 @@ fn prepare(dir: &Path, wanted: &Descriptor) -> Result<File, String> {
     Ok(lock)
 }
 
+/// Deletes temporary files of atomic writes that a killed process left
+/// behind (they are never read: the rename had not happened). Only called
+/// with the directory's lock held, so no live writer owns them.
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        let ours = [RESULTS_FILE, descriptor::DESCRIPTOR_FILE]
+            .iter()
+            .any(|f| name.starts_with(&format!(".{f}.tmp")));
+        if ours {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
 /// Runs (or resumes) a sweep.
 pub fn run(opts: &Options) -> Result<Summary, Error> {
     if opts.jobs == 0 {
@@ -131,13 +151,12 @@ pub fn run(opts: &Options) -> Result<Summary, Error> {
     let loaded = results::load(&path, &opts.mission, &grid, opts.shard).map_err(Error::Input)?;
     if loaded.partial_tail > 0 {
         results::truncate(&path, loaded.complete_len).map_err(Error::Run)?;
-        if opts.progress {
-            eprintln!(
-                "costate: cut a partial last line ({} bytes) from {}; its point is solved again",
-                loaded.partial_tail,
-                path.display()
-            );
-        }
+        // Said even with --quiet: the file was changed.
+        eprintln!(
+            "costate: cut a partial last line ({} bytes) from {}; its point is solved again",
+            loaded.partial_tail,
+            path.display()
+        );
     }
     let done = loaded.records;
     let lines: Vec<usize> = (0..grid.lines())
