@@ -461,3 +461,55 @@ fn a_200_point_sweep_finishes_with_a_progress_bar() {
     assert_eq!(results(&dir).lines().count(), 200);
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn continuation_reaches_points_a_cold_start_misses_and_failures_are_recorded() {
+    // From the default guess, tf = 10 does not converge...
+    let o = costate(&["solve", "max-radius", "--json", "--set", "tf=10"]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "tf = 10 converged from a cold start"
+    );
+    // ...but walking tf up from 3.32, each point warm-started from the last,
+    // it does. Zero thrust never converges (singular Jacobian): those points
+    // are recorded as unconverged, with the error, and counted as failures.
+    let root = scratch("continuation");
+    let dir = root.join("s");
+    let o = costate(&[
+        "sweep",
+        "max-radius",
+        "--set",
+        "thrust=0,0.1405",
+        "--set",
+        "tf=3.32,4,5,6,7,8,9,10",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("16 points"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("8 unconverged"));
+    assert!(
+        stderr(&o).contains("16/16 points, 8 failed"),
+        "{}",
+        stderr(&o)
+    );
+    let lines: Vec<serde_json::Value> = results(&dir)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 16);
+    for j in &lines[..8] {
+        assert_eq!(j["settings"]["thrust"], 0.0);
+        assert_eq!(j["converged"], false);
+        assert!(j["error"].as_str().unwrap().contains("singular"), "{j}");
+    }
+    for j in &lines[8..] {
+        assert_eq!(j["converged"], true, "{j}");
+        assert!(j.get("error").is_none());
+    }
+    let last = &lines[15];
+    assert_eq!(last["settings"]["tf"], 10.0);
+    assert!(last["figures"]["r_tf"].as_f64().unwrap() > 8.0, "{last}");
+    let _ = std::fs::remove_dir_all(&root);
+}
