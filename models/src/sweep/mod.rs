@@ -256,24 +256,24 @@ fn solve_line(
 ) -> Result<(), String> {
     let mut warm: Option<Vec<(String, f64)>> = None;
     for p in grid.line(l) {
-        let record = match done.get(&p) {
-            Some(r) => r.clone(),
-            None => {
-                if stop.load(Ordering::Relaxed) {
-                    return Ok(());
-                }
-                let settings = grid.settings(p);
-                let solve = solver::solve(mission, &settings, warm.as_deref());
-                let text = results::line(solve, &settings);
-                let r = results::parse(&text, mission, grid)
-                    .map_err(|e| format!("internal: a result line does not read back: {e}"))?;
-                appender.append(&text)?;
-                tick(r.converged);
-                r
+        if let Some(r) = done.get(&p) {
+            if r.warm.is_some() {
+                warm.clone_from(&r.warm);
             }
-        };
-        if record.warm.is_some() {
-            warm = record.warm;
+            continue;
+        }
+        if stop.load(Ordering::Relaxed) {
+            return Ok(());
+        }
+        let settings = grid.settings(p);
+        let solve = solver::solve(mission, &settings, warm.as_deref());
+        let text = results::line(solve, &settings);
+        let r = results::parse(&text, mission, grid)
+            .map_err(|e| format!("internal: a result line does not read back: {e}"))?;
+        appender.append(&text)?;
+        tick(r.converged);
+        if r.warm.is_some() {
+            warm = r.warm;
         }
     }
     Ok(())
