@@ -10,9 +10,9 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use serde_json::Value;
+use serde_json::{json, Value};
 
-use crate::missions::{self, Mission, Outcome};
+use crate::missions::{self, Mission};
 
 use super::grid::Grid;
 
@@ -40,42 +40,52 @@ pub fn check(mission: &str, grid: &Grid) -> Result<(), String> {
     Ok(())
 }
 
-/// One attempt; a panic inside the mission is an unconverged result, not the
-/// end of the sweep.
-fn attempt(mission: &str, settings: &[(&str, f64)], warm: Option<&[(String, f64)]>) -> Outcome {
-    let run = || -> Result<Outcome, String> {
+/// One attempt: the solve object, or why none could be made (a setup the
+/// mission refuses, or a panic inside it: an unconverged point, not the end
+/// of the sweep).
+fn attempt(
+    mission: &str,
+    settings: &[(&str, f64)],
+    warm: Option<&[(String, f64)]>,
+) -> Result<Value, String> {
+    let run = || -> Result<Value, String> {
         let mut m = make(mission, settings)?;
         if let Some(w) = warm {
             m.warm_start(w)
                 .map_err(|e| format!("warm start refused: {e}"))?;
         }
-        m.solve().map(|(outcome, _table)| outcome)
+        m.solve().map(|(outcome, _table)| outcome.to_json())
     };
-    let failed = |why: String| Outcome {
-        mission: missions::find(mission).map_or("?", |m| m.name()),
-        converged: false,
-        iterations: 0,
-        residual_norm: f64::NAN,
-        unknowns: Vec::new(),
-        figures: Vec::new(),
-        error: Some(why),
-        report: String::new(),
-    };
-    match catch_unwind(AssertUnwindSafe(run)) {
-        Ok(Ok(o)) => o,
-        Ok(Err(e)) => failed(e),
-        Err(_) => failed("the solver panicked".into()),
-    }
+    catch_unwind(AssertUnwindSafe(run)).unwrap_or_else(|_| Err("the solver panicked".into()))
+}
+
+fn converged(v: &Value) -> bool {
+    v["converged"] == true
+}
+
+/// The contract's shape for a point that could not even be attempted
+/// (built here rather than through `Outcome` so that only `to_json`'s output,
+/// not the struct, is relied on).
+fn unattempted(mission: &str, why: String) -> Value {
+    json!({
+        "mission": mission,
+        "converged": false,
+        "iterations": 0,
+        "residual_norm": null,
+        "unknowns": {},
+        "figures": {},
+        "error": why,
+    })
 }
 
 /// Solves one point: from `warm` when given, and if that does not converge,
 /// again from the mission's default guess. Returns the solve object.
 pub fn solve(mission: &str, settings: &[(&str, f64)], warm: Option<&[(String, f64)]>) -> Value {
     let first = attempt(mission, settings, warm);
-    let outcome = if first.converged || warm.is_none() {
-        first
-    } else {
-        attempt(mission, settings, None)
+    let outcome = match first {
+        Ok(v) if converged(&v) || warm.is_none() => Ok(v),
+        Err(e) if warm.is_none() => Err(e),
+        _ => attempt(mission, settings, None),
     };
-    outcome.to_json()
+    outcome.unwrap_or_else(|why| unattempted(mission, why))
 }
