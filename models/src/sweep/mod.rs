@@ -189,9 +189,19 @@ pub fn run(opts: &Options) -> Result<Summary, Error> {
         let next = AtomicUsize::new(0);
         let stop = AtomicBool::new(false);
         let first_error: Mutex<Option<String>> = Mutex::new(None);
+        let running = AtomicUsize::new(jobs);
         std::thread::scope(|scope| {
             for _ in 0..jobs {
                 scope.spawn(|| {
+                    // Counts this worker out however it ends (a panic
+                    // included), so that the progress ticker below stops.
+                    struct Out<'a>(&'a AtomicUsize);
+                    impl Drop for Out<'_> {
+                        fn drop(&mut self) {
+                            self.0.fetch_sub(1, Ordering::Relaxed);
+                        }
+                    }
+                    let _out = Out(&running);
                     while !stop.load(Ordering::Relaxed) {
                         let Some(&l) = todo.get(next.fetch_add(1, Ordering::Relaxed)) else {
                             break;
@@ -208,6 +218,14 @@ pub fn run(opts: &Options) -> Result<Summary, Error> {
                                 .unwrap_or_else(|p| p.into_inner())
                                 .get_or_insert(e);
                         }
+                    }
+                });
+            }
+            if opts.progress {
+                scope.spawn(|| {
+                    while running.load(Ordering::Relaxed) > 0 {
+                        std::thread::sleep(std::time::Duration::from_millis(50));
+                        progress.lock().unwrap_or_else(|p| p.into_inner()).refresh();
                     }
                 });
             }

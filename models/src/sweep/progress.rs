@@ -47,6 +47,13 @@ impl Progress {
         if !converged {
             self.failed += 1;
         }
+        self.refresh();
+    }
+
+    /// Redraws if the last drawing is old enough; called between points too,
+    /// so that elapsed time and the estimate keep moving while slow points
+    /// are being solved.
+    pub fn refresh(&mut self) {
         let now = Instant::now();
         if self.last.is_none_or(|t| now - t >= self.every) {
             self.last = Some(now);
