@@ -263,10 +263,7 @@ fn main() {
         "{:<10} {:>16} {:>16} {:>8} {:>18}",
         "at", "integrated (us)", "differences (us)", "ratio", "max rel. diff."
     );
-    for (label, point) in [
-        ("guess", guess.clone()),
-        ("solution", z.clone()),
-    ] {
+    for (label, point) in [("guess", guess.clone()), ("solution", z.clone())] {
         let mut sys = plan.system(PartialsMode::Integrated);
         let k = n_unknowns;
         let mut r = vec![0.0; k];
@@ -340,10 +337,22 @@ fn main() {
     );
     let names: Vec<String> = outcome.unknowns.iter().map(|(n, _)| n.clone()).collect();
     let cases: [(&str, Box<dyn Fn(f64, f64) -> f64>); 4] = [
-        ("solution x (1 + U(-0.2, 0.2))", Box::new(|zi: f64, u: f64| zi * (1.0 + 0.2 * (2.0 * u - 1.0)))),
-        ("solution x (1 + U(-0.5, 0.5))", Box::new(|zi: f64, u: f64| zi * (1.0 + 0.5 * (2.0 * u - 1.0)))),
-        ("solution x (1 + U(-1, 1))", Box::new(|zi: f64, u: f64| zi * (1.0 + (2.0 * u - 1.0)))),
-        ("broad box U(-3, 3) each", Box::new(|_zi: f64, u: f64| 6.0 * u - 3.0)),
+        (
+            "solution x (1 + U(-0.2, 0.2))",
+            Box::new(|zi: f64, u: f64| zi * (1.0 + 0.2 * (2.0 * u - 1.0))),
+        ),
+        (
+            "solution x (1 + U(-0.5, 0.5))",
+            Box::new(|zi: f64, u: f64| zi * (1.0 + 0.5 * (2.0 * u - 1.0))),
+        ),
+        (
+            "solution x (1 + U(-1, 1))",
+            Box::new(|zi: f64, u: f64| zi * (1.0 + (2.0 * u - 1.0))),
+        ),
+        (
+            "broad box U(-3, 3) each",
+            Box::new(|_zi: f64, u: f64| 6.0 * u - 3.0),
+        ),
     ];
     for (label, draw) in &cases {
         let mut rng = SplitMix(20261213);
@@ -354,7 +363,16 @@ fn main() {
             let sets: Vec<(String, f64)> = names
                 .iter()
                 .zip(&z)
-                .map(|(n, zi)| (n.clone(), if n == "lam_theta0" { 0.0 } else { draw(*zi, rng.next()) }))
+                .map(|(n, zi)| {
+                    (
+                        n.clone(),
+                        if n == "lam_theta0" {
+                            0.0
+                        } else {
+                            draw(*zi, rng.next())
+                        },
+                    )
+                })
                 .collect();
             m.set_all(&sets).unwrap();
             let o = m.solve_full().unwrap().outcome;

@@ -102,14 +102,32 @@ fn bad_command_lines_are_clear_errors() {
             vec!["solve", "max-radius", "--set", "m0=-1"],
             "setting `m0` = -1 is outside its range",
         ),
-        (vec!["solve", "max-radius", "--set", "thrust=1e300"], "setting `thrust`"),
-        (vec!["solve", "max-radius", "--set", "tf=4", "--set", "tf=5"], "given twice"),
+        (
+            vec!["solve", "max-radius", "--set", "thrust=1e300"],
+            "setting `thrust`",
+        ),
+        (
+            vec!["solve", "max-radius", "--set", "tf=4", "--set", "tf=5"],
+            "given twice",
+        ),
         (vec!["solve", "max-radius", "--tolerance", "0"], "tolerance"),
-        (vec!["solve", "max-radius", "--tolerance", "NaN"], "tolerance"),
+        (
+            vec!["solve", "max-radius", "--tolerance", "NaN"],
+            "tolerance",
+        ),
         (vec!["solve", "max-radius", "--max-step", "0"], "step cap"),
-        (vec!["solve", "max-radius", "--max-iterations", "0"], "iteration limit"),
-        (vec!["solve", "max-radius", "--continue", "tf=3.32"], "NAME=FROM:TO"),
-        (vec!["solve", "max-radius", "--set", "rtol=0"], "setting `rtol`"),
+        (
+            vec!["solve", "max-radius", "--max-iterations", "0"],
+            "iteration limit",
+        ),
+        (
+            vec!["solve", "max-radius", "--continue", "tf=3.32"],
+            "NAME=FROM:TO",
+        ),
+        (
+            vec!["solve", "max-radius", "--set", "rtol=0"],
+            "setting `rtol`",
+        ),
         (vec!["solve", "no-such-mission"], "unknown mission"),
     ] {
         let o = costate(&args);

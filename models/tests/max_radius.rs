@@ -71,15 +71,32 @@ fn the_derived_conditions_reproduce_the_hand_derived_ones() {
     let sol = m.solve_full().unwrap();
     assert!(sol.outcome.converged);
     let plan = m.mission.plan().unwrap();
-    let traj = plan.system(PartialsMode::Integrated).problem.shoot(&sol.z, false).unwrap();
+    let traj = plan
+        .system(PartialsMode::Integrated)
+        .problem
+        .shoot(&sol.z, false)
+        .unwrap();
     let y = &traj.last().y;
     let (r, u, v, lr, lt, lv, lm) = (y[0], y[2], y[3], y[5], y[6], y[8], y[9]);
-    let hand = [u, v - (1.0 / r).sqrt(), lr - 1.0 - lv / (2.0 * r.powf(1.5)), lt, lm];
+    let hand = [
+        u,
+        v - (1.0 / r).sqrt(),
+        lr - 1.0 - lv / (2.0 * r.powf(1.5)),
+        lt,
+        lm,
+    ];
     for (i, c) in hand.iter().enumerate() {
         assert!(c.abs() < 1e-10, "hand condition {i} = {c:e}");
     }
     // The multipliers are the eliminated ones: nu_u = lam_u(tf), nu_circular = lam_v(tf).
-    let nu = |n: &str| sol.outcome.multipliers.iter().find(|(k, _)| k == n).unwrap().1;
+    let nu = |n: &str| {
+        sol.outcome
+            .multipliers
+            .iter()
+            .find(|(k, _)| k == n)
+            .unwrap()
+            .1
+    };
     assert!((nu("nu_u") - y[7]).abs() < 1e-10);
     assert!((nu("nu_circular") - lv).abs() < 1e-10);
     // Bryson and Ho's r(tf) to the digits the previous hand-written mission
@@ -98,7 +115,13 @@ fn tf_4_converges_by_continuation_from_the_declared_start() {
     assert_eq!(setting, "tf");
     assert_eq!(path[0].value, 3.32);
     assert_eq!(path.last().unwrap().value, 4.0);
-    assert!(o.to_json()["continuation"]["path"].as_array().unwrap().len() >= 2);
+    assert!(
+        o.to_json()["continuation"]["path"]
+            .as_array()
+            .unwrap()
+            .len()
+            >= 2
+    );
     // Without continuation the same problem fails from the generic guess.
     let mut direct = m.clone();
     direct.options.auto_continue = false;
@@ -239,7 +262,8 @@ fn a_failed_iteration_is_an_unconverged_outcome_with_a_reason() {
 #[test]
 fn parameters_change_the_answer_and_bad_values_are_refused() {
     let mut m = mission();
-    m.set_all(&[("thrust".into(), 0.1), ("tf".into(), 4.0)]).unwrap();
+    m.set_all(&[("thrust".into(), 0.1), ("tf".into(), 4.0)])
+        .unwrap();
     let (o, _) = m.solve().unwrap();
     assert!(o.converged, "{}", o.report);
     let r = o.figure("r_tf").unwrap();
@@ -260,9 +284,11 @@ fn parameters_change_the_answer_and_bad_values_are_refused() {
     );
     // The whole setting is validated once: the order of the values does not matter.
     let mut a = mission();
-    a.set_all(&[("tf".into(), 20.0), ("mdot".into(), 0.0)]).unwrap();
+    a.set_all(&[("tf".into(), 20.0), ("mdot".into(), 0.0)])
+        .unwrap();
     let mut b = mission();
-    b.set_all(&[("mdot".into(), 0.0), ("tf".into(), 20.0)]).unwrap();
+    b.set_all(&[("mdot".into(), 0.0), ("tf".into(), 20.0)])
+        .unwrap();
     assert_eq!(a.mission.settings, b.mission.settings);
     assert!(mission()
         .set_all(&[("tf".into(), 4.0), ("tf".into(), 5.0)])

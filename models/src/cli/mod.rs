@@ -5,10 +5,13 @@
 pub mod audit;
 pub mod eval;
 pub mod list;
+pub mod merge;
 pub mod missions;
+pub mod plot;
 pub mod propagate;
 mod read;
 pub mod solve;
+pub mod sweep;
 
 pub use read::read_bounded;
 
@@ -64,6 +67,12 @@ pub enum Command {
     Missions(missions::Args),
     /// Integrate a model from a point to a value of the independent variable.
     Propagate(propagate::Args),
+    /// Solve a mission over a grid of settings (resumable, parallel, shardable).
+    Sweep(sweep::Args),
+    /// Join the results of a sweep's shards.
+    Merge(merge::Args),
+    /// Plot a figure of a sweep's results against a setting (SVG).
+    Plot(plot::Args),
 }
 
 /// Run a parsed command line.
@@ -75,5 +84,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Solve(a) => solve::run(a),
         Command::Missions(a) => missions::run(a),
         Command::Propagate(a) => propagate::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::Merge(a) => merge::run(a),
+        Command::Plot(a) => plot::run(a),
     }
 }
