@@ -888,8 +888,9 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         ls_roots.push(sdphit);
         if free_time {
             let f = b.point_fn(&mut s, layout, rt, true, &params);
+            let minus_rt = s.g.neg(rt);
             conditions.push(CondPlan {
-                text: format!("H(tf): H + {} = 0", expr_text(&s, rt)),
+                text: format!("H(tf): H = {}", expr_text(&s, minus_rt)),
                 name: "H(tf)".into(),
                 scale: 1.0,
                 at: Point::End(last),
