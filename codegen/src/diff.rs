@@ -7,7 +7,7 @@
 //! `d(a/b) = (da - (a/b) db) / b`, `d exp(u) = exp(u) du`), which keeps a
 //! Jacobian close to the size of the function it differentiates.
 //!
-//! Non-smooth functions (DESIGN.md): `d|u| = sign(u) du`, `d sign(u) = 0`, and
+//! Non-smooth functions (docs/design.md): `d|u| = sign(u) du`, `d sign(u) = 0`, and
 //! `min`/`max` take the derivative of the selected operand, written with the
 //! exact 0/1 step `H(z) = (1 + sign z)/2` as `d min(a, b) = H(b - a) da + H(a - b) db`.
 //! At a kink (`u = 0`, `a = b`) the value is one of the one-sided ones or their

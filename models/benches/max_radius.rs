@@ -330,7 +330,7 @@ fn main() {
         );
     }
 
-    println!("\nrobustness: 200 guesses of the five costates, splitmix64 seed 20261213 (direct solve, then the declared continuation in tf if it fails; multipliers by least squares)");
+    println!("\nrobustness: 200 guesses of the five costates, splitmix64 seed 20261213 (direct solve, then with the scaled step capped at 1 if it fails; multipliers by least squares)");
     println!(
         "{:<34} {:>24} {:>18}",
         "guesses", "same solution (of 200)", "mean Newton steps"

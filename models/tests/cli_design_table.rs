@@ -1,4 +1,4 @@
-//! The model table of DESIGN.md is a **contract**: `costate eval` addresses
+//! The model table of docs/cli.md is a **contract**: `costate eval` addresses
 //! variables by these names. Every registered model must also describe itself
 //! consistently (its `order` is what its states declare), since `costate eval`
 //! reads and prints points through that description.
@@ -9,7 +9,7 @@ use costate_runtime::Shape;
 const V: Shape = Shape::Vector3;
 const S: Shape = Shape::Scalar;
 
-/// (model, independent, [(state, costate, shape)], [parameter or input]) from DESIGN.md.
+/// (model, independent, [(state, costate, shape)], [parameter or input]) from docs/cli.md.
 #[allow(clippy::type_complexity)]
 const TABLE: &[(&str, &str, &[(&str, &str, Shape)], &[&str])] = &[
     (

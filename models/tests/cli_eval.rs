@@ -1,4 +1,4 @@
-//! The `costate` program as a process: `list`, `eval` (DESIGN.md contract) and
+//! The `costate` program as a process: `list`, `eval` (docs/cli.md contract) and
 //! `audit`, with good and bad input. Bad input must give a message on standard
 //! error, nothing on standard output, a non-zero exit and no panic.
 

@@ -1,5 +1,5 @@
 //! The generated hot-loop methods of every registered model allocate nothing
-//! (DESIGN.md, "Hot loops allocate nothing"): a counting allocator sees zero
+//! (docs/design.md, "Hot loops allocate nothing"): a counting allocator sees zero
 //! allocations on this thread while they run.
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -3,7 +3,7 @@
 //! written by hand, for comparison with the generated `polar_veubeke` and
 //! `orbital_veubeke` models. Units: GM = 1.
 //!
-//! Polar layout (DESIGN.md): `y = [r, theta, u_r, u_theta, mu, lam_r, lam_theta,
+//! Polar layout (docs/design.md): `y = [r, theta, u_r, u_theta, mu, lam_r, lam_theta,
 //! lam_ur, lam_utheta, lam_mu]`. Orbital layout: `y = [t, theta, z, A, B, lam_t,
 //! Lambda_theta, lam_z, lam_A, lam_B]`, independent variable `Phi = c ln mu` (4.1).
 

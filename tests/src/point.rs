@@ -1,4 +1,4 @@
-//! A point of a model in the `costate eval` format (DESIGN.md contract), built
+//! A point of a model in the `costate eval` format (docs/cli.md contract), built
 //! once and read two ways: as the JSON the command line takes, and as the flat
 //! vector a hand-written reference implementation takes. Also the comparison
 //! used by the paper tests.

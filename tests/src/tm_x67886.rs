@@ -2,7 +2,7 @@
 //! B, equations (B1)-(B6), written by hand for comparison with the generated
 //! `space_tug` model.
 //!
-//! Layout (DESIGN.md): `y = [v, r, m, tau, lambda, mu, sigma, rho]` (16 scalars).
+//! Layout (docs/design.md): `y = [v, r, m, tau, lambda, mu, sigma, rho]` (16 scalars).
 //!
 //! Printed typos corrected here, all checked against the derivation from (B2):
 //! (B1a) prints `-Gm/r^3 (e/r)` for `-Gm_e/r^3 r`; (B3b) prints

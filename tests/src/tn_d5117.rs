@@ -3,7 +3,7 @@
 //! `launch_*` models. Nothing here is derived symbolically: each line is an
 //! equation of the paper, cited.
 //!
-//! Layout (the DESIGN.md contract): phases 1 and 4 use `y = [r, v, mu, lambda]`
+//! Layout (the docs/cli.md contract): phases 1 and 4 use `y = [r, v, mu, lambda]`
 //! (12 scalars), phases 2 and 3 `y = [r, v, f, mu, lambda, sigma]` (18 scalars).
 //!
 //! Corrections to the printed text used here (documented with the models too):

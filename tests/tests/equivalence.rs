@@ -1,4 +1,4 @@
-//! Layer 4 of the verification (DESIGN.md): the same physical arc propagated in
+//! Layer 4 of the verification (docs/design.md): the same physical arc propagated in
 //! two formulations, mapped through the canonical transformation, agrees.
 //!
 //! 1. **Cartesian vs polar.** `polar_mass` (Bryson-Ho, states `r, theta, u, v, m`)

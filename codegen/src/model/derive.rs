@@ -1,5 +1,5 @@
 //! The derivation: canonical equations with the controls held fixed, then the
-//! control laws substituted, then the closed-loop linearization (DESIGN.md,
+//! control laws substituted, then the closed-loop linearization (docs/design.md,
 //! "Controls are substituted after the canonical equations are formed").
 
 use crate::{ExprId, Sym};

@@ -1,5 +1,5 @@
 //! `costate eval MODEL --point FILE`: a model's closed-loop right-hand side,
-//! Jacobian and Hamiltonian at one point, as JSON (the format of DESIGN.md, a
+//! Jacobian and Hamiltonian at one point, as JSON (the format of docs/cli.md, a
 //! **contract** read by checks outside this crate).
 //!
 //! Input (`FILE`, or `-` for standard input):

@@ -7,7 +7,7 @@
 //! `phi` (from the local horizontal) maximizes H: `sin phi = lam_u / p`,
 //! `cos phi = lam_v / p`, `p = sqrt(lam_u^2 + lam_v^2)`.
 //!
-//! Equations of motion (contract, DESIGN.md):
+//! Equations of motion (contract, docs/cli.md):
 //! `r' = u`, `theta' = v/r`, `u' = v^2/r - gm/r^2 + (thrust/m) sin phi`,
 //! `v' = -u v/r + (thrust/m) cos phi`, `m' = -mdot`.
 //!
@@ -49,7 +49,7 @@ hamiltonian! {
 #[cfg(test)]
 mod tests {
     //! The generated right-hand side against the equations written out by hand
-    //! from the contract (DESIGN.md) and the costate equations derived on paper.
+    //! from the contract (docs/cli.md) and the costate equations derived on paper.
     use super::PolarMass;
     use costate_runtime::Model;
 

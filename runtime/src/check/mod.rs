@@ -11,7 +11,7 @@
 //!   `rhs_dual` with respect to `p`;
 //! - [`rhs_is_symplectic_gradient`]: `rhs` against `[dH/dlambda; -dH/dx]` of
 //!   `hamiltonian_open_loop_dual` with the controls held at `control_values`
-//!   (the canonical equations with controls held fixed, DESIGN.md);
+//!   (the canonical equations with controls held fixed, docs/design.md);
 //! - [`hamiltonian`]: `hamiltonian`, `hamiltonian_dual` and the open-loop
 //!   Hamiltonian at the control law agree;
 //! - [`function_gradients`]: every boundary and switching function's value,
