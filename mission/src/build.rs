@@ -43,7 +43,9 @@ use crate::plan::{
     ArcPlan, CondKind, CondPlan, EndPlan, FigurePlan, InitialPlan, JunctionPlan, MultiplierStart,
     Plan, TablePlan,
 };
-use crate::point::{ArcParams, ExprEvent, ExprJunction, HamiltonianTerm, Layout, PointFn};
+use crate::point::{
+    ArcParams, ExprEvent, ExprJunction, HamiltonianTerm, InputClosure, InputFn, Layout, PointFn,
+};
 use crate::scope::{short, Scope, Source};
 use crate::settings::Settings;
 use crate::spec::{MissionSpec, Text};
@@ -243,6 +245,12 @@ impl<'m> Builder<'m> {
         let item = format!("arc {}", arc.name.get_ref());
         let mut values = vec![0.0; model.n_params()];
         let mut unknowns = Vec::new();
+        // Time-dependent inputs: expressions of the settings and the
+        // independent variable, compiled into one tape.
+        let mut input_scope = self.settings_scope(false);
+        input_scope.scalar(model.independent(), SymKind::Independent);
+        let mut input_outs: Vec<ExprId> = Vec::new();
+        let mut input_slots: Vec<usize> = Vec::new();
         for (name, t) in arc.params.iter() {
             if !model.parameters().iter().any(|q| q.name == name) {
                 let known: Vec<&str> = model.parameters().iter().map(|q| q.name).collect();
@@ -259,19 +267,6 @@ impl<'m> Builder<'m> {
         }
         for q in model.parameters() {
             let slot = model.param_slot(q.name).unwrap_or(0);
-            if q.kind == ParamKind::Input {
-                self.fail(MissionError::at(
-                    &self.src.file,
-                    self.src.line(&arc.name),
-                    &item,
-                    format!(
-                        "model `{}` has the time-dependent input `{}`; mission files do not supply inputs yet",
-                        model.name(),
-                        q.name
-                    ),
-                ));
-                continue;
-            }
             let Some(t) = arc.params.get(q.name) else {
                 self.fail(MissionError::at(
                     &self.src.file,
@@ -286,6 +281,29 @@ impl<'m> Builder<'m> {
                 ));
                 continue;
             };
+            if q.kind == ParamKind::Input {
+                match input_scope.expr(self.src, t, &item) {
+                    Ok(Value::Scalar(e)) if q.shape == Shape::Scalar => {
+                        input_outs.push(e);
+                        input_slots.push(slot);
+                    }
+                    Ok(Value::Vector(v)) if q.shape == Shape::Vector3 => {
+                        input_outs.extend(v.0);
+                        input_slots.extend(slot..slot + 3);
+                    }
+                    Ok(_) => self.fail(self.src.error(
+                        t,
+                        &item,
+                        format!(
+                            "input `{}` is {}, the value is not",
+                            q.name,
+                            shape_word(q.shape)
+                        ),
+                    )),
+                    Err(e) => self.fail(e),
+                }
+                continue;
+            }
             if let Some(j) = self.unknown_index(t.get_ref().trim()) {
                 if q.shape != Shape::Scalar {
                     self.fail(self.src.error(
@@ -331,7 +349,20 @@ impl<'m> Builder<'m> {
                 ));
             }
         }
-        ArcParams { values, unknowns }
+        let inputs = (!input_outs.is_empty()).then(|| {
+            let f = InputFn::new(
+                input_scope.tape(&input_outs),
+                input_slots,
+                &self.settings.values(),
+            );
+            let c: InputClosure = Arc::new(move |t: f64, p: &mut [f64]| f.write(t, p));
+            c
+        });
+        ArcParams {
+            values,
+            unknowns,
+            inputs,
+        }
     }
 
     fn end(&mut self, i: usize, params: &ArcParams) -> Option<EndPlan> {

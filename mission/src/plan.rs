@@ -182,6 +182,9 @@ impl Plan {
                     },
                 };
                 let mut arc = shooting::Arc::new(a.model, a.params.values.clone(), end);
+                if let Some(i) = &a.params.inputs {
+                    arc = arc.with_inputs(&**i);
+                }
                 for &(slot, j) in &a.params.unknowns {
                     arc = arc.with_param_unknown(slot, j);
                 }
@@ -275,7 +278,7 @@ impl Plan {
         let mut out = vec![0.0; m.f.tape.len_outputs()];
         let mut inp = vec![0.0; m.f.layout.len()];
         let last = self.arcs.len() - 1;
-        let p = self.arcs[last].params.at(z);
+        let p = self.arcs[last].params.at_time(z, end.t);
         let l = &m.f.layout;
         inp[..l.ns].copy_from_slice(&m.f.settings);
         inp[l.z0()..l.z0() + l.k].copy_from_slice(&z[..l.k]);

@@ -74,21 +74,94 @@ impl Layout {
     }
 }
 
-/// Parameters of an arc: fixed values, some replaced by unknowns.
-#[derive(Debug, Clone, PartialEq)]
+/// A model's time-dependent inputs as expressions of the settings and the
+/// independent variable (`a = "thrust/(m0 - mdot*t)"`): writes their slots of
+/// `p` at `t`, without allocating (the runtime calls it before every
+/// right-hand-side evaluation).
+pub struct InputFn {
+    /// Outputs: the input scalars, in the order of `slots`.
+    pub tape: Tape,
+    pub slots: Vec<usize>,
+    /// `[settings..., t]` and the outputs.
+    buffers: Mutex<(Vec<f64>, Vec<f64>)>,
+}
+
+impl std::fmt::Debug for InputFn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("InputFn")
+            .field("slots", &self.slots)
+            .finish()
+    }
+}
+
+impl InputFn {
+    pub fn new(tape: Tape, slots: Vec<usize>, settings: &[f64]) -> Self {
+        let mut inp = settings.to_vec();
+        inp.push(0.0);
+        let out = vec![0.0; slots.len()];
+        InputFn {
+            tape,
+            slots,
+            buffers: Mutex::new((inp, out)),
+        }
+    }
+
+    pub fn write(&self, t: f64, p: &mut [f64]) {
+        let mut guard = match self.buffers.lock() {
+            Ok(g) => g,
+            Err(e) => e.into_inner(),
+        };
+        let (inp, out) = &mut *guard;
+        if let Some(last) = inp.last_mut() {
+            *last = t;
+        }
+        self.tape.eval(inp, out);
+        for (&slot, &v) in self.slots.iter().zip(out.iter()) {
+            p[slot] = v;
+        }
+    }
+}
+
+/// The runtime's form of an arc's inputs (`costate_runtime::shooting::Inputs`).
+pub type InputClosure = std::sync::Arc<dyn Fn(f64, &mut [f64]) + Send + Sync>;
+
+/// Parameters of an arc: fixed values, some replaced by unknowns, and the
+/// time-dependent inputs.
+#[derive(Clone)]
 pub struct ArcParams {
     pub values: Vec<f64>,
     /// `(slot in p, unknown index)`.
     pub unknowns: Vec<(usize, usize)>,
+    pub inputs: Option<InputClosure>,
+}
+
+impl std::fmt::Debug for ArcParams {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ArcParams")
+            .field("values", &self.values)
+            .field("unknowns", &self.unknowns)
+            .field("inputs", &self.inputs.is_some())
+            .finish()
+    }
 }
 
 impl ArcParams {
+    /// `p` for unknowns `z` (input slots as declared at `t = 0`; see [`ArcParams::at_time`]).
     pub fn at(&self, z: &[f64]) -> Vec<f64> {
         let mut p = self.values.clone();
         for &(slot, j) in &self.unknowns {
             if let Some(v) = z.get(j) {
                 p[slot] = *v;
             }
+        }
+        p
+    }
+
+    /// `p` at a point of the trajectory: unknowns and the inputs at `t`.
+    pub fn at_time(&self, z: &[f64], t: f64) -> Vec<f64> {
+        let mut p = self.at(z);
+        if let Some(i) = &self.inputs {
+            i(t, &mut p);
         }
         p
     }
@@ -116,7 +189,7 @@ impl PointFn {
         match p {
             Some(p) => inp[l.p0()..l.h()].copy_from_slice(&p[..l.np]),
             None => {
-                let p = self.params.at(z);
+                let p = self.params.at_time(z, t);
                 inp[l.p0()..l.h()].copy_from_slice(&p);
             }
         }
@@ -180,7 +253,7 @@ pub struct HamiltonianTerm {
 
 impl HamiltonianTerm {
     pub fn eval(&self, t: f64, y: &[f64], z: &[f64], d: Option<&mut ConditionPartials<'_>>) -> f64 {
-        let p = self.params.at(z);
+        let p = self.params.at_time(z, t);
         let h = self.model.hamiltonian(t, y, &p);
         if let Some(d) = d {
             let n = self.model.n_states();

@@ -296,7 +296,7 @@ impl Mission {
         };
         let h_at = |i: usize, t: f64, y: &[f64]| {
             let a = &plan.arcs[i];
-            a.model.hamiltonian(t, y, &a.params.at(z))
+            a.model.hamiltonian(t, y, &a.params.at_time(z, t))
         };
         for f in &plan.figures {
             let (i, b) = match f.at {
