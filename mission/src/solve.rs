@@ -140,10 +140,9 @@ impl Mission {
                 if !o.converged && opts.newton.max_step.is_infinite() {
                     // Globalization: a full Newton step from a poor guess can
                     // leave the basin; retry with a trust bound on the scaled
-                    // step and a longer budget.
+                    // step (same iteration limit).
                     let mut bounded = opts.clone();
                     bounded.newton.max_step = 1.0;
-                    bounded.newton.max_iterations = opts.newton.max_iterations.max(100);
                     let (o2, z2) = self.solve_once(&plan, None, &bounded);
                     if o2.converged {
                         (o, z) = (o2, z2);

@@ -85,8 +85,8 @@ fn source_name(path: &str) -> String {
 }
 
 pub fn read_point(path: &str) -> Result<String, CliError> {
-    super::read_bounded(std::path::Path::new(path), 16 << 20)
-        .map_err(|e| CliError::new(format!("{} ({})", e, source_name(path))))
+    super::read_bounded(std::path::Path::new(path), 16 << 20, &source_name(path))
+        .map_err(CliError::new)
 }
 
 /// Parse the text of a point. Unlike `serde_json::from_str::<Value>`, a key

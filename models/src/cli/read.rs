@@ -5,9 +5,8 @@ use std::io::Read;
 use std::path::Path;
 
 /// The file's text, refused past `limit` bytes or when it is not UTF-8;
-/// `-` reads standard input.
-pub fn read_bounded(path: &Path, limit: u64) -> Result<String, String> {
-    let shown = path.display();
+/// `-` reads standard input. `shown` names the file in messages.
+pub fn read_bounded(path: &Path, limit: u64, shown: &str) -> Result<String, String> {
     let mut bytes = Vec::new();
     let read = if path.as_os_str() == "-" {
         std::io::stdin().take(limit + 1).read_to_end(&mut bytes)

@@ -66,8 +66,8 @@ impl Mission {
 
     /// A mission file on disk (at most 1 MB).
     pub fn from_file(path: &Path) -> Result<Mission, String> {
-        let text = crate::cli::read_bounded(path, 1 << 20)?;
         let shown = path.display().to_string();
+        let text = crate::cli::read_bounded(path, 1 << 20, &shown)?;
         Mission::from_toml(&shown, &text).map_err(|e| e.to_string())
     }
 
