@@ -15,6 +15,11 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::cartesian::space_tug::SpaceTug,
         &crate::cartesian::planar_thrust::PlanarThrust,
         &crate::classic::double_integrator::DoubleIntegrator,
+        &crate::classic::goddard::Goddard,
+        &crate::classic::goddard::GoddardSingular,
+        &crate::classic::goddard::GoddardBoundaryVmax,
+        &crate::classic::turnpike::Turnpike,
+        &crate::classic::turnpike::TurnpikeSingular,
     ]
 }
 

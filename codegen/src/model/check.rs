@@ -258,6 +258,13 @@ pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
                 });
             }
             Decl::Sample(s) => sample_decls.push(s),
+            // Rewritten into ordinary declarations by `affine` before checking.
+            Decl::AffineControl { name, .. } | Decl::Constraint { name, .. } => {
+                errors.push(ModelError::new(
+                    name.loc,
+                    "bounded controls and state constraints are expanded before this check; this is a bug of the generator",
+                ));
+            }
         }
     }
 

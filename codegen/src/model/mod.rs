@@ -16,6 +16,7 @@
 //! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `checks`) the
 //!    `#[cfg(test)]` checks.
 
+pub mod affine;
 pub mod audit;
 pub mod builtins;
 pub mod check;
@@ -42,15 +43,35 @@ pub use spec::ModelSpec;
 use proc_macro2::TokenStream;
 
 /// Checks, derives and emits a model: the whole of `hamiltonian!` after parsing.
+/// A model with a bounded control expands to several models (see [`affine`]).
 pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
+    if affine::has_affine(spec) {
+        let mut out = TokenStream::new();
+        for s in affine::expand(spec)? {
+            out.extend(expand_one(&s)?);
+        }
+        return Ok(out);
+    }
+    expand_one(spec)
+}
+
+fn expand_one(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
     let checked = check::check(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
     Ok(emit::emit(&checked, &derived, &audit))
 }
 
-/// Checks and derives a model and returns its audit (for tools and timings).
+/// Checks and derives a model and returns its audit (for tools and timings;
+/// a model with a bounded control: its bang model).
 pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
+    if affine::has_affine(spec) {
+        let specs = affine::expand(spec)?;
+        let checked = check::check(&specs[0])?;
+        let derived = derive::derive(&checked);
+        let audit = audit::audit(&checked, &derived);
+        return Ok((derived, audit));
+    }
     let checked = check::check(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);

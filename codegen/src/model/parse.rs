@@ -13,7 +13,7 @@ use syn::parse::{Parse, ParseStream};
 use syn::{bracketed, parenthesized, Attribute, Ident, LitFloat, LitInt, LitStr, Token};
 
 /// The statement keywords, for "expected one of" messages.
-const KEYWORDS: &str = "`independent`, `param`, `input`, `state`, `let`, `control`, `hamiltonian`, `boundary`, `switching` or `sample`";
+const KEYWORDS: &str = "`independent`, `param`, `input`, `state`, `let`, `control`, `constraint`, `hamiltonian`, `boundary`, `switching` or `sample`";
 
 pub struct Parsed(pub ModelSpec);
 
@@ -213,6 +213,22 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
         }
         "control" => {
             let ident = declared_name(input, "control (`control u = ...;`)")?;
+            if input.peek(Token![in]) {
+                // `control u in low..high;`: bounded, affine, no law.
+                input.parse::<Token![in]>()?;
+                let low = expr(input)?;
+                input.parse::<Token![..]>().map_err(|e| {
+                    syn::Error::new(e.span(), format!("expected `..` between the bounds: `control {ident} in 0..1;`"))
+                })?;
+                let high = expr(input)?;
+                semicolon(input, "the bounded control")?;
+                decls.push(Decl::AffineControl {
+                    name: name(&ident),
+                    low,
+                    high,
+                });
+                return Ok(());
+            }
             let shape = optional_shape(input)?;
             equals(input, &ident)?;
             let value = expr(input)?;
@@ -220,6 +236,16 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
             decls.push(Decl::Control {
                 name: name(&ident),
                 shape,
+                value,
+            });
+        }
+        "constraint" => {
+            let ident = declared_name(input, "state constraint (`constraint vmax = v - 0.1;`, meaning <= 0)")?;
+            equals(input, &ident)?;
+            let value = expr(input)?;
+            semicolon(input, "the state constraint")?;
+            decls.push(Decl::Constraint {
+                name: name(&ident),
                 value,
             });
         }

@@ -198,6 +198,13 @@ pub enum Decl {
     },
     /// `sample r in 0.8..1.6, m in 0.5..1.0;`
     Sample(Sample),
+    /// `control u in 0..1;`: a scalar control with bounds and no law, in a
+    /// Hamiltonian affine in it (see [`super::affine`]: the switching
+    /// function, the Poisson brackets and the singular control are derived).
+    AffineControl { name: Name, low: Expr, high: Expr },
+    /// `constraint vmax = v - 0.1;`: a state constraint `value <= 0` (order
+    /// one: the affine control appears in its time derivative).
+    Constraint { name: Name, value: Expr },
 }
 
 /// A whole model as parsed.
