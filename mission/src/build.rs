@@ -197,11 +197,18 @@ impl<'m> Builder<'m> {
         }
         s.model(model);
         s.scalar("H", SymKind::Other);
+        for c in model.controls() {
+            match c.shape {
+                Shape::Scalar => s.scalar(c.name, SymKind::Control),
+                Shape::Vector3 => s.vector(c.name, SymKind::Control),
+            };
+        }
         let layout = Layout {
             ns: self.settings.0.len(),
             k: self.k(),
             dim: model.dim(),
             np: model.n_params(),
+            nc: model.n_controls(),
         };
         debug_assert_eq!(s.n_inputs, layout.len());
         (s, layout)
@@ -403,7 +410,11 @@ impl<'m> Builder<'m> {
                     }
                 };
                 let (mut s, layout) = self.point_scope(i);
-                s.forbid("H", "an event surface is a function of the arc's variables");
+                forbid_derived(
+                    &mut s,
+                    self.models[i],
+                    "an event surface is a function of the arc's variables",
+                );
                 for u in &self.unknowns {
                     s.forbid(u, "an event surface may not use unknowns (use a parameter unknown of the arc)");
                 }
@@ -483,7 +494,7 @@ impl<'m> Builder<'m> {
             return Some(JunctionPlan::Select(Select { sources }));
         }
         let (mut s, layout) = self.point_scope(i - 1);
-        s.forbid("H", "a junction maps variables");
+        forbid_derived(&mut s, self.models[i - 1], "a junction maps variables");
         let mut outs: Vec<ExprId> = Vec::new();
         for (slot_name, shape) in variables(next) {
             let v = match arc.junction.get(slot_name) {
@@ -660,6 +671,16 @@ impl<'m> Builder<'m> {
     }
 }
 
+/// `H` and the model's controls exist in a point's scope for figures and
+/// tables; conditions, events and junctions, whose gradients are derived,
+/// may not use them.
+fn forbid_derived(s: &mut Scope, model: &dyn Model, why: &str) {
+    s.forbid("H", why);
+    for c in model.controls() {
+        s.forbid(c.name, why);
+    }
+}
+
 /// Whether a target at `at` is at the end of the last arc.
 fn is_final(spec: &MissionSpec, at: Option<&Text>, last: usize) -> bool {
     match at {
@@ -756,7 +777,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
 
     // Objective and final targets, in the last arc's scope.
     let (mut s, layout) = b.point_scope(last);
-    s.forbid("H", "the Hamiltonian is not a function a target or objective may use (the conditions on H are derived)");
+    forbid_derived(&mut s, model, "the Hamiltonian and the controls are not functions a target or objective may use (the conditions on H are derived; a control's law is a function of the variables)");
     let (sign, objective) = match (&spec.objective.maximize, &spec.objective.minimize) {
         (Some(t), None) => (1.0, Some(t)),
         (None, Some(t)) => (-1.0, Some(t)),
@@ -833,8 +854,38 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 Err(e) => b.fail(e),
             }
         } else {
+            let model_i = b.models[at_arc];
+            let fname = t.expr.get_ref().trim();
+            if let Some(k) = model_i
+                .function_index(fname)
+                .filter(|_| model_i.slot(fname).is_none())
+            {
+                // A declared function of the model (a switching function,
+                // a Poisson bracket of a bounded control): its generated
+                // value and gradient.
+                conditions.push(CondPlan {
+                    text: format!(
+                        "{name} (end of arc {}): {fname} = 0 (function of model {})",
+                        spec.arc[at_arc].name.get_ref(),
+                        model_i.name()
+                    ),
+                    name,
+                    scale: t.scale.unwrap_or(1.0),
+                    at: Point::End(at_arc),
+                    kind: Arc::new(CondKind::ModelFunction {
+                        model: model_i,
+                        k,
+                        params: all_params[at_arc].clone(),
+                    }),
+                });
+                continue;
+            }
             let (mut si, li) = b.point_scope(at_arc);
-            si.forbid("H", "a target may not use the Hamiltonian");
+            forbid_derived(
+                &mut si,
+                b.models[at_arc],
+                "a target may not use the Hamiltonian or the controls",
+            );
             match si.scalar_expr(src, &t.expr, &item) {
                 Ok(e) => {
                     let f = b.point_fn(&mut si, li, e, true, &all_params[at_arc]);

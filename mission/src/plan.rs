@@ -45,6 +45,12 @@ pub enum CondKind {
     Expr(PointFn),
     /// `H + f` at a free final time (`f` compiled).
     Hamiltonian(HamiltonianTerm, PointFn),
+    /// A declared function of the arc's model, with its generated gradient.
+    ModelFunction {
+        model: &'static dyn Model,
+        k: usize,
+        params: ArcParams,
+    },
     /// `sum_i lambda_i(t0) dx0_i/dz_j`: the matching condition of a free
     /// initial value (`tape` over `[settings, z]`: the column `dx0/dz_j`,
     /// then its derivatives with respect to every `z`).
@@ -227,6 +233,25 @@ impl Plan {
                             }
                             None => h.eval(t, y, z, None) + f.eval(t, y, z, None),
                         },
+                        CondKind::ModelFunction { model, k, params } => {
+                            let p = params.at_time(z, t);
+                            if let Some(d) = d {
+                                let mut grad = vec![0.0; y.len()];
+                                d.t += model.function_gradient(*k, t, y, &p, &mut grad);
+                                for (a, g) in d.y.iter_mut().zip(&grad) {
+                                    *a += g;
+                                }
+                                if !params.unknowns.is_empty() {
+                                    let mut gp = vec![0.0; p.len()];
+                                    if model.function_param_gradient(*k, t, y, &p, &mut gp) {
+                                        for &(slot, j) in &params.unknowns {
+                                            d.z[j] += gp[slot];
+                                        }
+                                    }
+                                }
+                            }
+                            model.function(*k, t, y, &p)
+                        }
                         CondKind::InitialMatching {
                             tape,
                             settings,

@@ -21,6 +21,8 @@ pub struct Layout {
     pub k: usize,
     pub dim: usize,
     pub np: usize,
+    /// Control scalars after `H` (figures and tables only).
+    pub nc: usize,
 }
 
 /// What an input slot is.
@@ -51,7 +53,7 @@ impl Layout {
         self.p0() + self.np
     }
     pub fn len(&self) -> usize {
-        self.h() + 1
+        self.h() + 1 + self.nc
     }
     pub fn is_empty(&self) -> bool {
         false
@@ -179,7 +181,17 @@ pub struct PointFn {
 }
 
 impl PointFn {
-    fn fill(&self, t: f64, y: &[f64], z: &[f64], p: Option<&[f64]>, h: f64, inp: &mut [f64]) {
+    /// `extra` is `[H, controls...]` where the function may use them (figures
+    /// and tables), empty elsewhere.
+    fn fill(
+        &self,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        p: Option<&[f64]>,
+        extra: &[f64],
+        inp: &mut [f64],
+    ) {
         let l = &self.layout;
         inp[..l.ns].copy_from_slice(&self.settings);
         let zk = z.len().min(l.k);
@@ -193,27 +205,30 @@ impl PointFn {
                 inp[l.p0()..l.h()].copy_from_slice(&p);
             }
         }
-        inp[l.h()] = h;
+        let tail = &mut inp[l.h()..];
+        tail.fill(f64::NAN);
+        let m = extra.len().min(tail.len());
+        tail[..m].copy_from_slice(&extra[..m]);
     }
 
-    /// Value at a point of the trajectory, with the Hamiltonian `h` there.
-    pub fn value(&self, t: f64, y: &[f64], z: &[f64], h: f64) -> f64 {
+    /// Value at a point of the trajectory, with `[H, controls...]` there.
+    pub fn value(&self, t: f64, y: &[f64], z: &[f64], extra: &[f64]) -> f64 {
         let mut inp = vec![0.0; self.layout.len()];
-        self.fill(t, y, z, None, h, &mut inp);
+        self.fill(t, y, z, None, extra, &mut inp);
         self.tape.eval1(&inp)
     }
 
     /// Every output (no partials: a function compiled with several values).
-    pub fn values(&self, t: f64, y: &[f64], z: &[f64], h: f64, out: &mut [f64]) {
+    pub fn values(&self, t: f64, y: &[f64], z: &[f64], extra: &[f64], out: &mut [f64]) {
         let mut inp = vec![0.0; self.layout.len()];
-        self.fill(t, y, z, None, h, &mut inp);
+        self.fill(t, y, z, None, extra, &mut inp);
         self.tape.eval(&inp, out);
     }
 
     /// Value and partials (added into `d`, which the caller zeroed).
     pub fn eval(&self, t: f64, y: &[f64], z: &[f64], d: Option<&mut ConditionPartials<'_>>) -> f64 {
         let mut inp = vec![0.0; self.layout.len()];
-        self.fill(t, y, z, None, f64::NAN, &mut inp);
+        self.fill(t, y, z, None, &[], &mut inp);
         let mut out = vec![0.0; self.tape.len_outputs()];
         self.tape.eval(&inp, &mut out);
         if let Some(d) = d {
@@ -292,7 +307,7 @@ impl ExprEvent {
             Err(e) => e.into_inner(),
         };
         let (inp, out) = &mut *guard;
-        self.gradient.fill(t, y, &[], Some(p), f64::NAN, inp);
+        self.gradient.fill(t, y, &[], Some(p), &[], inp);
         self.gradient.tape.eval(inp, out);
         for (i, &slot) in self.gradient.grad_slots.iter().enumerate() {
             each(self.gradient.layout.slot(slot), out[i + 1]);
@@ -308,7 +323,7 @@ impl EventFunction for ExprEvent {
             Err(e) => e.into_inner(),
         };
         let (inp, _) = &mut *guard;
-        self.value.fill(t, y, &[], Some(p), f64::NAN, inp);
+        self.value.fill(t, y, &[], Some(p), &[], inp);
         self.value.tape.eval1(inp)
     }
 
@@ -349,7 +364,7 @@ impl Junction for ExprJunction {
 
     fn apply(&self, t: f64, y: &[f64], z: &[f64], out: &mut [f64]) {
         let mut inp = vec![0.0; self.map.layout.len()];
-        self.map.fill(t, y, z, None, f64::NAN, &mut inp);
+        self.map.fill(t, y, z, None, &[], &mut inp);
         let mut all = vec![0.0; self.map.tape.len_outputs()];
         self.map.tape.eval(&inp, &mut all);
         out.copy_from_slice(&all[..self.out_dim]);
@@ -366,7 +381,7 @@ impl Junction for ExprJunction {
     ) {
         let (n_in, k) = (y.len(), z.len());
         let mut inp = vec![0.0; self.map.layout.len()];
-        self.map.fill(t, y, z, None, f64::NAN, &mut inp);
+        self.map.fill(t, y, z, None, &[], &mut inp);
         let mut all = vec![0.0; self.map.tape.len_outputs()];
         self.map.tape.eval(&inp, &mut all);
         jy.fill(0.0);

@@ -297,12 +297,20 @@ impl Mission {
             let a = &plan.arcs[i];
             a.model.hamiltonian(t, y, &a.params.at_time(z, t))
         };
+        // `[H, controls...]` at a point, for figures and table columns.
+        let extra_at = |i: usize, t: f64, y: &[f64]| {
+            let a = &plan.arcs[i];
+            let p = a.params.at_time(z, t);
+            let mut e = vec![a.model.hamiltonian(t, y, &p); 1 + a.model.n_controls()];
+            a.model.control_values(t, y, &p, &mut e[1..]);
+            e
+        };
         for f in &plan.figures {
             let (i, b) = match f.at {
                 Point::Start(i) => (i, &traj.arcs[i].start),
                 Point::End(i) => (i, &traj.arcs[i].end),
             };
-            let v = f.f.value(b.t, &b.y, z, h_at(i, b.t, &b.y));
+            let v = f.f.value(b.t, &b.y, z, &extra_at(i, b.t, &b.y));
             outcome.figures.push((f.name.clone(), v));
         }
         let first = &traj.arcs[0].start;
@@ -324,7 +332,7 @@ impl Mission {
         let mut previous: Vec<Option<f64>> = vec![None; t.columns.len()];
         for s in &rec.samples {
             let mut row = vec![0.0; t.columns.len()];
-            t.per_arc[s.arc].values(s.t, &s.y, z, h_at(s.arc, s.t, &s.y), &mut row);
+            t.per_arc[s.arc].values(s.t, &s.y, z, &extra_at(s.arc, s.t, &s.y), &mut row);
             for (c, v) in row.iter_mut().enumerate() {
                 if t.unwrap[c] {
                     if let Some(p) = previous[c] {

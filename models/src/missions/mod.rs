@@ -39,10 +39,18 @@ pub const SHIPPED: &[(&str, &str)] = &[
         "double-integrator",
         include_str!("../../missions/double-integrator.toml"),
     ),
+    ("goddard", include_str!("../../missions/goddard.toml")),
+    ("turnpike", include_str!("../../missions/turnpike.toml")),
 ];
 
 /// Names of the missions `costate solve` knows.
-pub const MISSIONS: &[&str] = &["max-radius", "geo-min-time", "double-integrator"];
+pub const MISSIONS: &[&str] = &[
+    "max-radius",
+    "geo-min-time",
+    "double-integrator",
+    "goddard",
+    "turnpike",
+];
 
 /// A declared mission bound to the registry, with its settings and solve options.
 #[derive(Clone)]
