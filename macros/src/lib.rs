@@ -55,6 +55,8 @@ use proc_macro2::TokenTree;
 ///              | "state" state ("," state)* ";"
 ///              | "let" name "=" expr ";"               local definition, inlined
 ///              | "control" name (":" shape)? "=" expr ";"   control law
+///              | "control" name "in" expr ".." expr ";"   bounded control entering H linearly (no law)
+///              | "constraint" name "=" expr ";"        state constraint expr <= 0 (order one)
 ///              | "hamiltonian" "=" expr ";"
 ///              | "boundary" name "=" expr ";"          boundary function (value + gradient generated)
 ///              | "switching" name "=" expr ";"         switching function (value + gradient generated)
@@ -120,6 +122,28 @@ use proc_macro2::TokenTree;
 ///   evaluate the model; a vector's range applies to each component. The defaults
 ///   are `0.5..1.5` for every scalar and `0..1` for the independent variable. The
 ///   ends must be constant numbers.
+///
+/// # Bounded controls, singular and boundary arcs
+///
+/// `control u in 0..1;` declares a scalar control with bounds and no law, in a
+/// Hamiltonian affine in it (`H = H0 + u H1`; anything else is a compile error
+/// at the control). The macro then generates, besides the declared model with
+/// `u` as a parameter (a bang arc sets it to a bound) and the switching
+/// function `h1` = H1 and the Poisson brackets `h10` = {H1, H0}, `h100` =
+/// {{H1, H0}, H0}, `h101` = {{H1, H0}, H1} as declared functions:
+///
+/// - when `h101` is not identically zero (order one), `glc` = `h101` (the
+///   generalized Legendre-Clebsch condition for a maximized H is `glc >= 0`) and
+///   the model `TypeNameSingular` (`"name_singular"`) whose control law is the
+///   singular control `u = -h100/h101`;
+/// - for each `constraint c = ...;` (meaning `c <= 0`, of order one: `u`
+///   appears in `dc/dt`), the model `TypeNameBoundaryC` (`"name_boundary_c"`)
+///   with `u` the control that keeps `dc/dt = 0` and the multiplier
+///   `eta_c = h10/{c, H1}` adjoined as `eta_c c` (costates continuous at entry
+///   and exit), plus the functions `constraint_c` and `multiplier_c`.
+///
+/// All of them get the generated checks below. Derivation and conventions:
+/// `costate_codegen::model::affine`.
 ///
 /// # What is generated
 ///

@@ -1,0 +1,12 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Bad = "bad";
+    independent t;
+    state x -> lam_x;
+    control u in 0..1;
+    control w in 0..1;
+    hamiltonian = lam_x*(u + w);
+}
+
+fn main() {}
