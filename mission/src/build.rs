@@ -428,7 +428,7 @@ impl<'m> Builder<'m> {
                 let value = self.point_fn(&mut s, layout, g, false, params);
                 let gradient = self.point_fn(&mut s, layout, g, true, params);
                 Some(EndPlan::Event {
-                    surface: ExprEvent::new(value, gradient),
+                    surface: Box::new(ExprEvent::new(value, gradient)),
                     direction,
                     t_max,
                 })
@@ -550,7 +550,7 @@ impl<'m> Builder<'m> {
                 roots.push(s.derivative(o, slot));
             }
         }
-        Some(JunctionPlan::Expr(ExprJunction {
+        Some(JunctionPlan::Expr(Box::new(ExprJunction {
             map: PointFn {
                 tape: s.tape(&roots),
                 layout,
@@ -559,7 +559,7 @@ impl<'m> Builder<'m> {
                 params: prev_params.clone(),
             },
             out_dim: next.dim(),
-        }))
+        })))
     }
 
     fn initial(&mut self) -> Option<(InitialPlan, Vec<CondPlan>)> {
@@ -1001,10 +1001,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
             });
         }
     }
-    let (initial, matching) = match initial {
-        Some(x) => x,
-        None => return None,
-    };
+    let (initial, matching) = initial?;
     conditions.extend(matching);
     for (j, used) in b.used.clone().iter().enumerate() {
         if !used {
@@ -1061,7 +1058,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
     let table = spec.table.as_ref().map(|t| {
         let columns: Vec<String> = t.columns.iter().map(|(n, _)| n.to_string()).collect();
         let mut per_arc = Vec::new();
-        for i in 0..spec.arc.len() {
+        for (i, params_i) in all_params.iter().enumerate() {
             let (mut st, lt) = b.point_scope(i);
             let mut outs = Vec::new();
             for (name, e) in t.columns.iter() {
@@ -1078,7 +1075,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 layout: lt,
                 grad_slots: Vec::new(),
                 settings: b.settings.values(),
-                params: all_params[i].clone(),
+                params: params_i.clone(),
             });
         }
         for u in &t.unwrap_degrees {
@@ -1115,7 +1112,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         None => rtol,
     };
     let (rtol, atol) = (rtol.unwrap_or(1e-12), atol.unwrap_or(1e-12));
-    if !(1e-15..=1e-2).contains(&rtol) || !(atol > 0.0 && atol.is_finite()) {
+    if !((1e-15..=1e-2).contains(&rtol) && atol > 0.0 && atol.is_finite()) {
         b.fail(MissionError::at(&src.file, 0, "integrator", format!("rtol = {rtol} must be in [1e-15, 1e-2] and atol = {atol} must be positive (a zero atol fails on any component that is exactly zero)")));
     }
 

@@ -19,7 +19,7 @@ pub enum EndPlan {
     Unknown(usize),
     /// On the first zero of a compiled expression of the arc's variables.
     Event {
-        surface: ExprEvent,
+        surface: Box<ExprEvent>,
         direction: Direction,
         t_max: f64,
     },
@@ -27,7 +27,7 @@ pub enum EndPlan {
 
 pub enum JunctionPlan {
     Select(Select),
-    Expr(ExprJunction),
+    Expr(Box<ExprJunction>),
 }
 
 pub struct ArcPlan {
@@ -182,7 +182,7 @@ impl Plan {
                         direction,
                         t_max,
                     } => End::Event {
-                        surface: Surface::Custom(surface),
+                        surface: Surface::Custom(&**surface),
                         direction: *direction,
                         t_max: *t_max,
                     },

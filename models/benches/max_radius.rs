@@ -336,7 +336,8 @@ fn main() {
         "guesses", "same solution (of 200)", "mean Newton steps"
     );
     let names: Vec<String> = outcome.unknowns.iter().map(|(n, _)| n.clone()).collect();
-    let cases: [(&str, Box<dyn Fn(f64, f64) -> f64>); 4] = [
+    type Draw = Box<dyn Fn(f64, f64) -> f64>;
+    let cases: [(&str, Draw); 4] = [
         (
             "solution x (1 + U(-0.2, 0.2))",
             Box::new(|zi: f64, u: f64| zi * (1.0 + 0.2 * (2.0 * u - 1.0))),

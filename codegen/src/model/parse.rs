@@ -621,7 +621,8 @@ mod tests {
     fn declarations_are_read_in_order() {
         let src = "/// Doc.\nmodel M = \"m\"; independent phi; param a, n: vec3; input w; \
                    state r: vec3 -> mu, m -> lam_m; let p = 1; control f: vec3 = unit(mu); \
-                   hamiltonian = dot(mu, f); boundary b = m; switching s = m - 1; sample m in 0.5..1.0, t in 0..2;";
+                   hamiltonian = dot(mu, f); boundary b = m; switching s = m - 1; sample m in 0.5..1.0, t in 0..2; \
+                   control u in 0..1; constraint c = m - 2;";
         let parsed: Parsed = syn::parse_str(src).unwrap();
         let spec = parsed.0;
         assert_eq!(spec.doc, vec![" Doc.".to_string()]);
@@ -639,6 +640,8 @@ mod tests {
                 Decl::Hamiltonian { .. } => "hamiltonian",
                 Decl::Function { .. } => "function",
                 Decl::Sample(_) => "sample",
+                Decl::AffineControl { .. } => "bounded control",
+                Decl::Constraint { .. } => "constraint",
             })
             .collect();
         assert_eq!(
@@ -656,7 +659,9 @@ mod tests {
                 "function",
                 "function",
                 "sample",
-                "sample"
+                "sample",
+                "bounded control",
+                "constraint"
             ]
         );
     }
