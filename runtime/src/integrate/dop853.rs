@@ -207,6 +207,12 @@ impl Dop853 {
             }
             let h_floor = self.options.h_min.max(16.0 * f64::EPSILON * t.abs());
             if h.abs() < h_floor || h == 0.0 {
+                // A step driven to zero by a right-hand side whose size
+                // overflows the error norm says "overflow", not "too small".
+                let size = self.k[..y.len()].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                if !(size < 1e150) {
+                    return Err(IntegrationError::Overflow { t, size });
+                }
                 return Err(IntegrationError::StepTooSmall { t, h });
             }
             let last = (t + 1.01 * h - t1) * dir >= 0.0;

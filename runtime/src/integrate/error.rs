@@ -23,6 +23,10 @@ pub enum IntegrationError {
     StepTooSmall { t: f64, h: f64 },
     /// An event function returned a non-finite value at `t`.
     NonFiniteEvent { index: usize, t: f64 },
+    /// The right-hand side at `t` is so large (`size`, its largest
+    /// component) that the step-size control overflows: a parameter or an
+    /// initial value is far out of scale.
+    Overflow { t: f64, size: f64 },
 }
 
 impl fmt::Display for IntegrationError {
@@ -45,6 +49,10 @@ impl fmt::Display for IntegrationError {
             IntegrationError::StepTooSmall { t, h } => {
                 write!(f, "step size {h:e} too small at t = {t}")
             }
+            IntegrationError::Overflow { t, size } => write!(
+                f,
+                "the right-hand side is too large to integrate at t = {t} (largest component {size:e}): a parameter or an initial value is out of scale"
+            ),
             IntegrationError::NonFiniteEvent { index, t } => {
                 write!(
                     f,
