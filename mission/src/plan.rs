@@ -122,37 +122,6 @@ pub struct Plan {
     pub options: Options,
 }
 
-struct JunctionRef<'a>(&'a JunctionPlan);
-
-impl Junction for JunctionRef<'_> {
-    fn output_dim(&self, input_dim: usize) -> usize {
-        match self.0 {
-            JunctionPlan::Select(s) => s.output_dim(input_dim),
-            JunctionPlan::Expr(e) => e.output_dim(input_dim),
-        }
-    }
-    fn apply(&self, t: f64, y: &[f64], z: &[f64], out: &mut [f64]) {
-        match self.0 {
-            JunctionPlan::Select(s) => s.apply(t, y, z, out),
-            JunctionPlan::Expr(e) => e.apply(t, y, z, out),
-        }
-    }
-    fn jacobian(
-        &self,
-        t: f64,
-        y: &[f64],
-        z: &[f64],
-        jy: &mut [f64],
-        jt: &mut [f64],
-        jz: &mut [f64],
-    ) {
-        match self.0 {
-            JunctionPlan::Select(s) => s.jacobian(t, y, z, jy, jt, jz),
-            JunctionPlan::Expr(e) => e.jacobian(t, y, z, jy, jt, jz),
-        }
-    }
-}
-
 impl Plan {
     /// The shooting system (borrowing the plan's compiled pieces).
     pub fn system(&self, mode: PartialsMode) -> ShootingSystem<'_> {
@@ -202,8 +171,12 @@ impl Plan {
             .iter()
             .skip(1)
             .map(|a| {
-                let j = a.junction.as_ref().expect("every later arc has a junction");
-                Box::new(JunctionRef(j)) as Box<dyn Junction + Send + Sync + '_>
+                let j: &(dyn Junction + Send + Sync) =
+                    match a.junction.as_ref().expect("every later arc has a junction") {
+                        JunctionPlan::Select(s) => s,
+                        JunctionPlan::Expr(e) => &**e,
+                    };
+                Box::new(j) as Box<dyn Junction + Send + Sync + '_>
             })
             .collect();
         let problem = Problem {

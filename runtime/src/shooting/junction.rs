@@ -25,6 +25,28 @@ pub trait Junction {
     );
 }
 
+/// A borrowed junction is a junction (so that a problem can borrow the maps it
+/// crosses from whoever compiled them).
+impl<J: Junction + ?Sized> Junction for &J {
+    fn output_dim(&self, input_dim: usize) -> usize {
+        (**self).output_dim(input_dim)
+    }
+    fn apply(&self, t: f64, y: &[f64], z: &[f64], out: &mut [f64]) {
+        (**self).apply(t, y, z, out)
+    }
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &[f64],
+        z: &[f64],
+        jy: &mut [f64],
+        jt: &mut [f64],
+        jz: &mut [f64],
+    ) {
+        (**self).jacobian(t, y, z, jy, jt, jz)
+    }
+}
+
 /// Where one slot of `y+` comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Source {
