@@ -453,3 +453,28 @@ fn missions_lists_every_shipped_mission() {
         assert!(t.lines().any(|l| l.starts_with(m)), "{t}");
     }
 }
+
+/// The last arc may end on an event: the event function becomes a final
+/// target with its own multiplier, and the final time is free (H condition).
+#[test]
+fn a_final_event_is_a_terminal_condition_with_a_multiplier() {
+    let text = include_str!("../missions/double-integrator.toml")
+        .replace(
+            "  { name = \"tf\", guess = 3.0, min = 0, doc = \"final time\" },\n",
+            "",
+        )
+        .replace("  { name = \"v\", expr = \"v = 0\" },\n", "")
+        .replace(
+            "end = { at = \"tf\" }",
+            "end = { event = \"v\", direction = \"falling\", max = \"100\" }",
+        );
+    assert!(text.contains("event = \"v\""));
+    let m = costate_models::missions::Mission::from_toml("event-end.toml", &text).unwrap();
+    let audit = m.mission.audit().unwrap();
+    assert!(audit.contains("nu_brake_event"), "{audit}");
+    assert!(audit.contains("H(tf): H = 1"), "{audit}");
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{:?}", o.error);
+    assert!((o.figure("t1").unwrap() - 1.0).abs() < 1e-10);
+    assert!((o.figure("tf").unwrap() - 2.0).abs() < 1e-10);
+}
