@@ -20,6 +20,8 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::classic::goddard::GoddardBoundaryVmax,
         &crate::classic::turnpike::Turnpike,
         &crate::classic::turnpike::TurnpikeSingular,
+        &crate::classic::dubins::Dubins,
+        &crate::classic::dubins::DubinsSingular,
     ]
 }
 

@@ -232,3 +232,26 @@ fn the_audit_shows_the_derived_brackets() {
     let s = find("goddard_singular").unwrap().audit_text().unwrap();
     assert!(s.contains("u ="), "the singular control law is printed");
 }
+
+#[test]
+fn dubins_brackets_and_the_turn_straight_turn_path() {
+    let d = find("dubins").unwrap();
+    for (th, lx, ly, lt) in [(0.3, 0.8, 0.4, 0.2), (-1.2, -0.5, 1.1, -0.7)] {
+        let y = [0.5, -0.2, th, lx, ly, lt];
+        let p = [0.3];
+        let (s, c) = (f64::sin(th), f64::cos(th));
+        assert_eq!(f(d, "h1", &y, &p), lt);
+        assert!((f(d, "h10", &y, &p) - (lx * s - ly * c)).abs() < 1e-15);
+        assert_eq!(f(d, "h100", &y, &p), 0.0);
+        assert!((f(d, "h101", &y, &p) - (lx * c + ly * s)).abs() < 1e-15);
+    }
+    let (o, _) = missions::load("dubins").unwrap().solve().unwrap();
+    assert!(o.converged, "{:?}", o.error);
+    // Inner tangent of the unit circles centred at (0, 1) and (4, 1): turn
+    // by pi/6, 2 sqrt(3) straight, turn back by pi/6.
+    let pi6 = std::f64::consts::FRAC_PI_6;
+    let s = 2.0 * 3f64.sqrt();
+    assert!((o.figure("t1").unwrap() - pi6).abs() < 1e-10);
+    assert!((o.figure("t2").unwrap() - (pi6 + s)).abs() < 1e-10);
+    assert!((o.figure("tf").unwrap() - (2.0 * pi6 + s)).abs() < 1e-10);
+}

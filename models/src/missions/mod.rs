@@ -41,6 +41,7 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ),
     ("goddard", include_str!("../../missions/goddard.toml")),
     ("turnpike", include_str!("../../missions/turnpike.toml")),
+    ("dubins", include_str!("../../missions/dubins.toml")),
 ];
 
 /// Names of the missions `costate solve` knows.
@@ -50,6 +51,7 @@ pub const MISSIONS: &[&str] = &[
     "double-integrator",
     "goddard",
     "turnpike",
+    "dubins",
 ];
 
 /// A declared mission bound to the registry, with its settings and solve options.
