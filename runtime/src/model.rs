@@ -146,6 +146,35 @@ pub trait Model: Send + Sync {
         self.rhs(t, y, p, dy);
         self.jacobian(t, y, p, jac);
     }
+    /// The structurally nonzero entries of the Jacobian, as `(row, column)`
+    /// pairs in the order [`Model::rhs_and_jacobian_sparse`] writes their
+    /// values (generated models: row by row, every entry that is not the
+    /// literal zero). `None` (the default): dense, all `dim * dim` entries
+    /// row-major.
+    fn jacobian_pattern(&self) -> Option<&'static [(u32, u32)]> {
+        None
+    }
+    /// Number of values [`Model::rhs_and_jacobian_sparse`] writes.
+    fn jacobian_nnz(&self) -> usize {
+        self.jacobian_pattern()
+            .map_or(self.dim() * self.dim(), |p| p.len())
+    }
+    /// Right-hand side and the Jacobian's structurally nonzero entries in
+    /// one call: `values[k]` is `J[pattern[k].0][pattern[k].1]`
+    /// ([`Model::jacobian_pattern`]), `jacobian_nnz` scalars. Generated
+    /// models compute both in one straight-line program and write nothing
+    /// else (no zero fill); the default is [`Model::rhs_and_jacobian`]
+    /// (dense, row-major).
+    fn rhs_and_jacobian_sparse(
+        &self,
+        t: f64,
+        y: &[f64],
+        p: &[f64],
+        dy: &mut [f64],
+        values: &mut [f64],
+    ) {
+        self.rhs_and_jacobian(t, y, p, dy, values);
+    }
     /// Jacobian `d rhs / d p`, row-major, `dim * n_params` (for parameter unknowns).
     fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
     /// Value of the Hamiltonian with the control law substituted.

@@ -23,6 +23,7 @@ mod checks;
 pub mod derive;
 mod display;
 pub mod emit;
+mod emit_sparse;
 pub mod error;
 mod jacobian_product;
 pub mod lower;

@@ -1,0 +1,99 @@
+//! `Model::jacobian_pattern` and `Model::rhs_and_jacobian_sparse` for a
+//! derived model: the right-hand side fused with the structurally nonzero
+//! Jacobian entries, written as a compressed list of values.
+//!
+//! The structure is known at macro-expansion time: the entries that are not
+//! the literal `0` after simplification, row by row (the order of
+//! `jacobian_pattern`). Rhs and entries are one straight-line program, so
+//! they share every temporary, and nothing is zero-filled: the dense
+//! `rhs_and_jacobian` has to clear `dim * dim` slots first.
+
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+use crate::{ExprId, Program, Sym};
+
+use super::derive::Derived;
+
+fn lit(i: usize) -> Literal {
+    Literal::usize_unsuffixed(i)
+}
+
+/// The two items of `impl Model`: the pattern and the fused evaluation.
+pub fn emit(d: &Derived) -> TokenStream {
+    let l = &d.lowered;
+    let g = &l.g;
+    let dim = l.y.len();
+    let np = l.p.len();
+    let mut pattern: Vec<(u32, u32)> = Vec::new();
+    let mut entries: Vec<ExprId> = Vec::new();
+    for (i, row) in d.jacobian.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            if g.as_const(e) != Some(0.0) {
+                pattern.push((i as u32, j as u32));
+                entries.push(e);
+            }
+        }
+    }
+    let nnz = entries.len();
+    let outputs: Vec<ExprId> = d.rhs.iter().chain(&entries).copied().collect();
+    let prog = Program::new(g, &outputs);
+    let used = prog.symbols();
+    let read = |s: Sym| -> TokenStream {
+        if let Some(i) = l.y.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(y[#i])
+        } else if let Some(i) = l.p.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(p[#i])
+        } else if s == l.t {
+            quote!(t)
+        } else {
+            // The closed-loop system reads only (independent, y, p).
+            quote!(f64::NAN)
+        }
+    };
+    let write = |i: usize| {
+        if i < dim {
+            let i = lit(i);
+            quote!(dy[#i])
+        } else {
+            let k = lit(i - dim);
+            quote!(values[#k])
+        }
+    };
+    let statements = prog.emit_f64(&read, &write);
+    let mut reslice = TokenStream::new();
+    for (slice, syms) in [(quote!(y), &l.y), (quote!(p), &l.p)] {
+        if used.iter().any(|s| syms.contains(s)) {
+            let n = lit(syms.len());
+            reslice.extend(quote!(let #slice = &#slice[..#n];));
+        }
+    }
+    let t_arg = if used.contains(&l.t) {
+        quote!(t: f64)
+    } else {
+        quote!(_t: f64)
+    };
+    let rows = pattern.iter().map(|&(i, _)| Literal::u32_unsuffixed(i));
+    let cols = pattern.iter().map(|&(_, j)| Literal::u32_unsuffixed(j));
+    let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
+    quote! {
+        #[inline]
+        fn jacobian_pattern(&self) -> Option<&'static [(u32, u32)]> {
+            const PATTERN: &[(u32, u32)] = &[#((#rows, #cols)),*];
+            Some(PATTERN)
+        }
+        #[inline]
+        fn rhs_and_jacobian_sparse(&self, #t_arg, y: &[f64], p: &[f64], dy: &mut [f64], values: &mut [f64]) {
+            debug_assert_eq!(y.len(), #dim_l);
+            debug_assert_eq!(p.len(), #np_l);
+            debug_assert_eq!(dy.len(), #dim_l);
+            debug_assert_eq!(values.len(), #nnz_l);
+            #reslice
+            let dy = &mut dy[..#dim_l];
+            let values = &mut values[..#nnz_l];
+            #statements
+        }
+    }
+}
