@@ -8,6 +8,7 @@
 
 pub mod baseline;
 pub mod check;
+pub mod ensemble;
 pub mod integrate;
 pub mod model;
 pub mod newton;
