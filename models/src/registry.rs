@@ -13,6 +13,7 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::cartesian::launch_regular_free::LaunchRegularFree,
         &crate::cartesian::launch_singular_free::LaunchSingularFree,
         &crate::cartesian::space_tug::SpaceTug,
+        &crate::cartesian::cartesian_mass::CartesianMass,
     ]
 }
 
