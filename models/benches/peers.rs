@@ -1,0 +1,578 @@
+//! The peers' work, done by costate: every row of the peer study (heyoka.py,
+//! CasADi; see BENCHMARKS.md, "Side by side with the peers") that the project
+//! can do, on the same problem, from the same reference costates, with the
+//! same error measure.
+//!
+//! `cargo bench -p costate-models --bench peers`
+//!
+//! Problem: the Bryson-Ho maximum-radius transfer (model `polar_mass`, all 10
+//! equations), 0 -> tf = 3.3155, x(0) = (1, 0, 0, 1, 1), gm = 1, thrust
+//! 0.1405, mdot 0.0749. err = max over the 10 components of
+//! |y(tf) - reference| (the peers' reference: heyoka at tol 2.2e-16, checked in
+//! long double). The STM error is the largest entry of |Phi - Phi_ref| with
+//! Phi_ref propagated here at the tightest setting (stated in the output).
+//!
+//! Times: median and minimum over batches of repeated calls (each batch about
+//! 10 ms); ratios are against baselines measured in this same process. The
+//! machine is shared, so absolute times are noisy; `uptime` is printed.
+//!
+//! Environment: `COSTATE_PEERS_QUICK=1` runs the short configuration (fewer
+//! batches); `COSTATE_ENSEMBLE_COSTATES=FILE` reads the ensemble's initial
+//! costates (one trajectory a line, five numbers lam_r lam_theta lam_u lam_v
+//! lam_m) so that they are exactly the peers' (the heyoka ensemble script
+//! draws them with numpy's generator); without it the same distribution is
+//! drawn with splitmix64.
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use costate_runtime::ensemble::Ensemble;
+use costate_runtime::integrate::{IntegrationError, Options, Outcome};
+use costate_runtime::variational::{Propagator, SensitivityControl};
+use costate_runtime::Model;
+
+const TF: f64 = 3.3155;
+const PARAMS: [f64; 3] = [1.0, 0.1405, 0.0749];
+const X0: [f64; 5] = [1.0, 0.0, 0.0, 1.0, 1.0];
+const LAM0_REF: [f64; 5] = [
+    1.8757529359274994,
+    0.0,
+    0.929320479582078,
+    2.0213543240908867,
+    -0.5744810583727087,
+];
+const XF_REF: [f64; 10] = [
+    1.5236761255327032,
+    2.4875293126969362,
+    1.8123766289603076e-15,
+    0.8101280484426998,
+    0.7516690500000001,
+    1.3357637452161173,
+    0.0,
+    -1.4227622413831793,
+    1.2629983701679757,
+    -2.241790951133373e-16,
+];
+const GUESS: [f64; 5] = [1.0, 0.0, 1.0, 1.0, 0.0];
+
+/// (median, minimum) per-call wall time of `f` over batches of ~10 ms.
+fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Duration, Duration) {
+    let start = Instant::now();
+    black_box(f());
+    let once = start.elapsed().max(Duration::from_nanos(20));
+    let reps = (Duration::from_millis(10).as_nanos() / once.as_nanos()).max(1) as u32;
+    let mut samples = Vec::new();
+    let begin = Instant::now();
+    while samples.len() < 7 || (begin.elapsed() < budget && samples.len() < 101) {
+        let t = Instant::now();
+        for _ in 0..reps {
+            black_box(f());
+        }
+        samples.push(t.elapsed() / reps);
+    }
+    samples.sort();
+    (samples[samples.len() / 2], samples[0])
+}
+
+fn fmt(d: Duration) -> String {
+    let s = d.as_secs_f64();
+    if s < 1e-6 {
+        format!("{:.1} ns", s * 1e9)
+    } else if s < 1e-3 {
+        format!("{:.1} us", s * 1e6)
+    } else {
+        format!("{:.2} ms", s * 1e3)
+    }
+}
+
+fn y0(lam: &[f64; 5]) -> [f64; 10] {
+    let mut y = [0.0; 10];
+    y[..5].copy_from_slice(&X0);
+    y[5..].copy_from_slice(lam);
+    y
+}
+
+fn err_ref(y: &[f64]) -> f64 {
+    y.iter()
+        .zip(XF_REF)
+        .fold(0.0, |a, (x, r)| a.max((x - r).abs()))
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+}
+
+fn uptime() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The peers' terminal residual (maximize r(tf) with u(tf) = 0,
+/// v(tf) = 1/sqrt(r(tf)), free theta and mass) and its 5 x 10 Jacobian.
+fn residual(x: &[f64], res: &mut [f64; 5], jac: &mut [[f64; 10]; 5]) {
+    let (r, u, v) = (x[0], x[2], x[3]);
+    let (lr, lth, lv, lm) = (x[5], x[6], x[8], x[9]);
+    let sr = r.sqrt();
+    *res = [u, v - 1.0 / sr, lr - 1.0 - lv / (2.0 * r * sr), lth, lm];
+    *jac = [[0.0; 10]; 5];
+    jac[0][2] = 1.0;
+    jac[1][0] = 0.5 * r.powf(-1.5);
+    jac[1][3] = 1.0;
+    jac[2][5] = 1.0;
+    jac[2][8] = -0.5 * r.powf(-1.5);
+    jac[2][0] = 0.75 * lv * r.powf(-2.5);
+    jac[3][6] = 1.0;
+    jac[4][9] = 1.0;
+}
+
+/// Solves the 5 x 5 system `a x = b` by Gaussian elimination with partial pivoting.
+fn solve5(mut a: [[f64; 5]; 5], mut b: [f64; 5]) -> [f64; 5] {
+    for c in 0..5 {
+        let p = (c..5)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap();
+        a.swap(c, p);
+        b.swap(c, p);
+        for r in c + 1..5 {
+            let f = a[r][c] / a[c][c];
+            for k in c..5 {
+                a[r][k] -= f * a[c][k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = [0.0; 5];
+    for c in (0..5).rev() {
+        let s: f64 = (c + 1..5).map(|k| a[c][k] * x[k]).sum();
+        x[c] = (b[c] - s) / a[c][c];
+    }
+    x
+}
+
+/// How the Newton loop gets d x(tf) / d lam(0).
+#[derive(Clone, Copy)]
+enum Partials {
+    /// The full 10 x 10 STM (110 equations); its costate columns are used.
+    FullStm,
+    /// Variational equations with respect to the 5 initial costates only (60).
+    Costates,
+}
+
+/// The peers' shared Newton loop (`common.newton`): full step, halved until
+/// the residual max-norm decreases (accepted anyway below 1e-3), stop at
+/// max |res| < 1e-10. Returns (lam, iterations, |res|, propagations).
+fn newton<M: Model + ?Sized>(
+    prop: &mut Propagator<'_, M>,
+    partials: Partials,
+    guess: [f64; 5],
+) -> ([f64; 5], usize, f64, usize) {
+    let mut stm = vec![0.0; 100];
+    let mut cols = vec![0.0; 50];
+    let mut resjac = |lam: &[f64; 5]| -> ([f64; 5], [[f64; 5]; 5]) {
+        let mut y = y0(lam);
+        // dx(tf)/dlam0_j as the 10-vector `column(j)`.
+        let column: &[f64] = match partials {
+            Partials::FullStm => {
+                prop.propagate_stm(0.0, TF, &mut y, &mut stm, &mut [])
+                    .expect("propagation");
+                &stm[50..]
+            }
+            Partials::Costates => {
+                cols.fill(0.0);
+                for j in 0..5 {
+                    cols[j * 10 + 5 + j] = 1.0;
+                }
+                prop.propagate_sensitivities(0.0, TF, &mut y, &mut cols, &[], &mut [], &mut ())
+                    .expect("propagation");
+                &cols
+            }
+        };
+        let (mut res, mut gx) = ([0.0; 5], [[0.0; 10]; 5]);
+        residual(&y, &mut res, &mut gx);
+        let mut jac = [[0.0; 5]; 5];
+        for i in 0..5 {
+            for j in 0..5 {
+                jac[i][j] = (0..10).map(|k| gx[i][k] * column[j * 10 + k]).sum();
+            }
+        }
+        (res, jac)
+    };
+    let norm = |r: &[f64; 5]| r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut z = guess;
+    let (mut res, mut jac) = resjac(&z);
+    let mut nres = norm(&res);
+    let (mut calls, mut it) = (1, 0);
+    while nres >= 1e-10 && it < 50 {
+        let dz = solve5(jac, res.map(|v| -v));
+        let mut a = 1.0;
+        let (zn, rn, jn, nn) = loop {
+            let zn: [f64; 5] = std::array::from_fn(|k| z[k] + a * dz[k]);
+            let (rn, jn) = resjac(&zn);
+            calls += 1;
+            let nn = norm(&rn);
+            if nn < nres || a < 1e-3 {
+                break (zn, rn, jn, nn);
+            }
+            a *= 0.5;
+        };
+        (z, res, jac, nres) = (zn, rn, jn, nn);
+        it += 1;
+    }
+    (z, it, nres, calls)
+}
+
+fn ensemble_costates(n: usize) -> Vec<[f64; 5]> {
+    if let Ok(path) = std::env::var("COSTATE_ENSEMBLE_COSTATES") {
+        let text = std::fs::read_to_string(&path).expect("COSTATE_ENSEMBLE_COSTATES");
+        let rows: Vec<[f64; 5]> = text
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                [v[0], v[1], v[2], v[3], v[4]]
+            })
+            .collect();
+        assert!(rows.len() >= n, "{path}: {} rows, need {n}", rows.len());
+        return rows[..n].to_vec();
+    }
+    let mut state: u64 = 20261215;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| std::array::from_fn(|k| LAM0_REF[k] * (1.0 + 0.05 * (2.0 * next() - 1.0))))
+        .collect()
+}
+
+fn main() {
+    let quick = std::env::var_os("COSTATE_PEERS_QUICK").is_some();
+    let budget = Duration::from_millis(if quick { 150 } else { 800 });
+    let model = costate_models::registry::find("polar_mass").expect("polar_mass");
+    assert_eq!(
+        model.order(),
+        [
+            "r",
+            "theta",
+            "u",
+            "v",
+            "m",
+            "lam_r",
+            "lam_theta",
+            "lam_u",
+            "lam_v",
+            "lam_m"
+        ]
+    );
+    assert_eq!(model.param_order(), ["gm", "thrust", "mdot"]);
+    println!(
+        "costate on the peers' work; load average at start: {}",
+        uptime()
+    );
+    let yref = y0(&LAM0_REF);
+
+    // ---- 1a. state + costate propagation ------------------------------------
+    println!("\n## 1a. state+costate (10), 0 -> tf, from the reference costates\n");
+    println!("| rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
+    println!("|---|---|---|---|");
+    let mut rows_1a = Vec::new();
+    let tols = [
+        1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15, 1e-15,
+    ];
+    for tol in tols {
+        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+        let mut y = yref;
+        match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
+            Ok(out) => {
+                let (med, min) = time(budget, || {
+                    let mut y = yref;
+                    prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap()
+                });
+                let err = err_ref(&y);
+                println!(
+                    "| {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                    out.stats.accepted,
+                    out.stats.rejected,
+                    fmt(med),
+                    fmt(min)
+                );
+                rows_1a.push((tol, med, err));
+            }
+            Err(e) => println!("| {tol:.0e} | fails: {e} | | |"),
+        }
+    }
+    for target in [7.1e-10, 2.4e-13, 4.4e-15] {
+        // The cheapest setting that reaches the error heyoka reaches at its
+        // 1e-8, 1e-12 and (with the STM) tightest settings.
+        match rows_1a
+            .iter()
+            .filter(|r| r.2 <= target)
+            .min_by(|a, b| a.1.cmp(&b.1))
+        {
+            Some((tol, med, err)) => println!(
+                "\nat err <= {target:.1e}: rtol {tol:.0e}, {} (err {err:.1e})",
+                fmt(*med)
+            ),
+            None => println!("\nat err <= {target:.1e}: not reached"),
+        }
+    }
+
+    // ---- 1b. full STM ---------------------------------------------------------
+    println!("\n## 1b. + full 10x10 STM (110)\n");
+    let tight = 1e-15;
+    let mut phi_ref = vec![0.0; 100];
+    {
+        let mut prop = Propagator::new(model, &PARAMS, Options::new(tight, tight))
+            .unwrap()
+            .with_sensitivity_control(SensitivityControl::Include {
+                rtol: tight,
+                atol: tight,
+            });
+        let mut y = yref;
+        let out = prop
+            .propagate_stm(0.0, TF, &mut y, &mut phi_ref, &mut [])
+            .unwrap();
+        println!(
+            "STM reference: sensitivities error-controlled at rtol = atol = {tight:.0e}, {} steps, err x(tf) {:.1e}, max |Phi| {:.2}",
+            out.stats.accepted,
+            err_ref(&y),
+            phi_ref.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+        );
+    }
+    println!("\n| control | rtol = atol | steps (rejected) | time median (min) | / state-only 1e-12 | err x(tf) | err STM |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut base_stm = None;
+    let mut rows_1b = Vec::new();
+    let stm_cases: Vec<(&str, f64, SensitivityControl)> = {
+        let mut v = Vec::new();
+        for tol in [1e-12, 1e-8, 1e-13, 1e-14] {
+            v.push(("state only", tol, SensitivityControl::StateOnly));
+        }
+        for tol in [1e-8, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14] {
+            v.push((
+                "included",
+                tol,
+                SensitivityControl::Include {
+                    rtol: tol,
+                    atol: tol,
+                },
+            ));
+        }
+        v
+    };
+    for (label, tol, control) in stm_cases {
+        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol))
+            .unwrap()
+            .with_sensitivity_control(control);
+        let mut phi = vec![0.0; 100];
+        let mut y = yref;
+        let out = prop
+            .propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+            .unwrap();
+        let (med, min) = time(budget, || {
+            let mut y = yref;
+            prop.propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+                .unwrap()
+        });
+        let b = *base_stm.get_or_insert(med);
+        let e_stm = max_diff(&phi, &phi_ref);
+        println!(
+            "| {label} | {tol:.0e} | {} ({}) | {} ({}) | {:.2} | {:.1e} | {:.1e} |",
+            out.stats.accepted,
+            out.stats.rejected,
+            fmt(med),
+            fmt(min),
+            med.as_secs_f64() / b.as_secs_f64(),
+            err_ref(&y),
+            e_stm
+        );
+        rows_1b.push((label, tol, med, e_stm));
+    }
+
+    // ---- 1c. Newton ---------------------------------------------------------
+    println!("\n## 1c. the peers' Newton loop from {GUESS:?}\n");
+    println!("| partials | rtol = atol | iterations | propagations | |res| | err lam0 | time median (min) |");
+    println!("|---|---|---|---|---|---|---|");
+    for tol in [1e-12, 1e-8] {
+        for (label, partials) in [
+            ("full STM (110)", Partials::FullStm),
+            ("5 costate columns (60)", Partials::Costates),
+        ] {
+            let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+            let (z, it, nres, calls) = newton(&mut prop, partials, GUESS);
+            let (med, min) = time(budget, || newton(&mut prop, partials, GUESS));
+            println!(
+                "| {label} | {tol:.0e} | {it} | {calls} | {nres:.1e} | {:.1e} | {} ({}) |",
+                max_diff(&z, &LAM0_REF),
+                fmt(med),
+                fmt(min)
+            );
+        }
+    }
+
+    // ---- 2. evaluation cost ---------------------------------------------------
+    println!("\n## 2. evaluation cost per call (input perturbed every call)\n");
+    println!("| model | what | ns median (min) | / rhs |");
+    println!("|---|---|---|---|");
+    let mr_point = [1.2, 0.7, 0.1, 0.9, 0.85, 1.5, 0.0, -0.4, 1.8, -0.3];
+    let cart_point = [
+        1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2,
+    ];
+    let launch_point = [
+        1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1,
+    ];
+    for (name, point, params) in [
+        ("polar_mass", &mr_point[..], &PARAMS[..]),
+        ("cartesian_mass", &cart_point[..], &[1.0, 0.01, 1.0][..]),
+        ("launch_singular_free", &launch_point[..], &[1.0, 0.01][..]),
+    ] {
+        let Some(m) = costate_models::registry::find(name) else {
+            println!("| {name} | not registered | | |");
+            continue;
+        };
+        let dim = m.dim();
+        let mut y = point.to_vec();
+        let mut dy = vec![0.0; dim];
+        let mut jac = vec![0.0; dim * dim];
+        let mut flip = 1e-12;
+        let (rhs_med, rhs_min) = time(budget, || {
+            y[0] += flip;
+            flip = -flip;
+            m.rhs(0.0, black_box(&y), params, &mut dy);
+            dy[dim - 1]
+        });
+        let (rj_med, rj_min) = time(budget, || {
+            y[0] += flip;
+            flip = -flip;
+            m.rhs_and_jacobian(0.0, black_box(&y), params, &mut dy, &mut jac);
+            jac[dim * dim - 1]
+        });
+        let nnz = m.jacobian_nnz();
+        let mut values = vec![0.0; nnz];
+        let (sp_med, sp_min) = time(budget, || {
+            y[0] += flip;
+            flip = -flip;
+            m.rhs_and_jacobian_sparse(0.0, black_box(&y), params, &mut dy, &mut values);
+            values[nnz - 1]
+        });
+        let r = |d: Duration| d.as_secs_f64() / rhs_med.as_secs_f64();
+        println!(
+            "| {name} | rhs | {:.1} ({:.1}) | 1.00 |",
+            rhs_med.as_secs_f64() * 1e9,
+            rhs_min.as_secs_f64() * 1e9
+        );
+        println!(
+            "| {name} | rhs + dense Jacobian | {:.1} ({:.1}) | {:.2} |",
+            rj_med.as_secs_f64() * 1e9,
+            rj_min.as_secs_f64() * 1e9,
+            r(rj_med)
+        );
+        println!(
+            "| {name} | rhs + sparse Jacobian ({nnz} of {} entries) | {:.1} ({:.1}) | {:.2} |",
+            dim * dim,
+            sp_med.as_secs_f64() * 1e9,
+            sp_min.as_secs_f64() * 1e9,
+            r(sp_med)
+        );
+    }
+
+    // ---- 4. ensembles ---------------------------------------------------------
+    let n = 1000;
+    let lams = ensemble_costates(n);
+    println!(
+        "\n## 4. ensemble of {n} max-radius trajectories (costates x (1 + U(-0.05, 0.05))), load {}\n",
+        uptime()
+    );
+    println!("| what | rtol = atol | threads | trajectories/s median (min time) | / 1 thread | err central | max diff vs sequential |");
+    println!("|---|---|---|---|---|---|---|");
+    let threads_avail = std::thread::available_parallelism().map_or(1, |n| n.get());
+    for tol in [1e-12, 1e-8] {
+        let options = Options::new(tol, tol);
+        let mut states0 = Vec::with_capacity(n * 10);
+        for lam in &lams {
+            states0.extend_from_slice(&y0(lam));
+        }
+        // Central trajectory's error (same code path, one item).
+        let mut central = yref;
+        let mut out1: Vec<Result<Outcome, IntegrationError>> =
+            vec![Err(IntegrationError::InvalidOption)];
+        Ensemble::new(1)
+            .propagate(model, &PARAMS, &options, 0.0, TF, &mut central, &mut out1)
+            .unwrap();
+        let mut seq = states0.clone();
+        let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..n)
+            .map(|_| Err(IntegrationError::InvalidOption))
+            .collect();
+        Ensemble::new(1)
+            .propagate(model, &PARAMS, &options, 0.0, TF, &mut seq, &mut outs)
+            .unwrap();
+        assert!(outs.iter().all(|o| o.is_ok()));
+        let mut base = None;
+        for threads in [1, threads_avail] {
+            let ens = Ensemble::new(threads);
+            let mut states = states0.clone();
+            let (med, min) = time(budget.max(Duration::from_millis(300)), || {
+                states.copy_from_slice(&states0);
+                ens.propagate(model, &PARAMS, &options, 0.0, TF, &mut states, &mut outs)
+                    .unwrap();
+            });
+            let b = *base.get_or_insert(med);
+            println!(
+                "| state+costate (10) | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | {:.1e} | {:.1e} |",
+                n as f64 / med.as_secs_f64(),
+                fmt(min),
+                b.as_secs_f64() / med.as_secs_f64(),
+                err_ref(&central),
+                max_diff(&states, &seq)
+            );
+        }
+        for (label, control) in [
+            (
+                "+ full STM (110), state only",
+                SensitivityControl::StateOnly,
+            ),
+            (
+                "+ full STM (110), included",
+                SensitivityControl::Include {
+                    rtol: tol,
+                    atol: tol,
+                },
+            ),
+        ] {
+            let mut stms = vec![0.0; n * 100];
+            let mut base = None;
+            for threads in [1, threads_avail] {
+                let ens = Ensemble::new(threads);
+                let mut states = states0.clone();
+                let (med, min) = time(budget.max(Duration::from_millis(300)), || {
+                    states.copy_from_slice(&states0);
+                    ens.propagate_stm(
+                        model,
+                        &PARAMS,
+                        &options,
+                        control,
+                        0.0,
+                        TF,
+                        &mut states,
+                        &mut stms,
+                        &mut outs,
+                    )
+                    .unwrap();
+                });
+                let b = *base.get_or_insert(med);
+                println!(
+                    "| {label} | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | - | - |",
+                    n as f64 / med.as_secs_f64(),
+                    fmt(min),
+                    b.as_secs_f64() / med.as_secs_f64(),
+                );
+            }
+        }
+    }
+    let _ = rows_1b;
+    println!("\nload average at end: {}", uptime());
+}
