@@ -484,12 +484,14 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
             fn n_params(&self) -> usize { #np_l }
             fn n_controls(&self) -> usize { #nu_l }
 
+            #[inline]
             fn rhs(&self, #rt, y: &[f64], p: &[f64], dy: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(dy.len(), #dim_l);
                 #rhs_body
             }
+            #[inline]
             fn jacobian(&self, #jt, y: &[f64], p: &[f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
@@ -497,6 +499,7 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
                 jac.fill(0.0);
                 #jac_body
             }
+            #[inline]
             fn rhs_and_jacobian(&self, #bt, y: &[f64], p: &[f64], dy: &mut [f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
@@ -506,6 +509,7 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
                 jac.fill(0.0);
                 #both_body
             }
+            #[inline]
             fn param_jacobian(&self, #pt, y: &[f64], p: &[f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);

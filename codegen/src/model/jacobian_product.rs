@@ -148,6 +148,7 @@ pub fn emit(d: &Derived) -> TokenStream {
     });
     let (dim_l, np_l, jac_len) = (lit(dim), lit(np), lit(dim * dim));
     quote! {
+        #[inline]
         #[allow(clippy::too_many_arguments)]
         fn jacobian_times(
             &self,
