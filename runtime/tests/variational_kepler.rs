@@ -30,7 +30,11 @@ fn fixture_jacobians_match_differences() {
 #[test]
 fn stm_matches_central_differences_of_trajectories() {
     let t1 = 0.6 * period(1.0, 1.0);
-    let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13)).unwrap();
+    // Sensitivities riding on the state's steps (not the default), so that
+    // the state is bit for bit the differenced runs' central state.
+    let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13))
+        .unwrap()
+        .with_sensitivity_control(SensitivityControl::StateOnly);
     let mut y = y0();
     let mut phi = vec![0.0; 144];
     let out = prop
@@ -189,7 +193,9 @@ fn input_hook_supplies_time_dependent_thrust() {
 #[test]
 fn events_see_the_state_part_and_stop_with_sensitivities() {
     let rdotv = |_t: f64, z: &[f64]| z[0] * z[3] + z[1] * z[4] + z[2] * z[5];
-    let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13)).unwrap();
+    let mut prop = Propagator::new(&Kepler, &P, Options::new(1e-13, 1e-13))
+        .unwrap()
+        .with_sensitivity_control(SensitivityControl::StateOnly);
     let mut y = y0();
     let mut phi = vec![0.0; 144];
     let mut events = [Event::new(rdotv).falling()];

@@ -58,6 +58,12 @@ pub struct Dop853 {
     /// Stage derivatives, `STAGES_DENSE` blocks of `n`.
     k: Vec<f64>,
     y_new: Vec<f64>,
+    /// Compensation (Kahan/Moeller) of the accepted `y`: the low-order part
+    /// of `y + h sum b_j k_j` that rounding to `y` lost, carried into the
+    /// next step's update so that round-off does not accumulate over steps.
+    comp: Vec<f64>,
+    /// The same for `y_new` (becomes `comp` when the step is accepted).
+    comp_new: Vec<f64>,
     y_tmp: Vec<f64>,
     y_event: Vec<f64>,
     dense: DenseOutput,
@@ -94,6 +100,8 @@ impl Dop853 {
             n: 0,
             k: Vec::new(),
             y_new: Vec::new(),
+            comp: Vec::new(),
+            comp_new: Vec::new(),
             y_tmp: Vec::new(),
             y_event: Vec::new(),
             dense: DenseOutput::new(),
@@ -109,6 +117,8 @@ impl Dop853 {
         self.n = n;
         self.k.resize(STAGES_DENSE * n, 0.0);
         self.y_new.resize(n, 0.0);
+        self.comp.resize(n, 0.0);
+        self.comp_new.resize(n, 0.0);
         self.y_tmp.resize(n, 0.0);
         self.y_event.resize(n, 0.0);
         self.dense.resize(n);
@@ -155,6 +165,7 @@ impl Dop853 {
             return Err(IntegrationError::NonFiniteInput);
         }
         self.reserve(n, events.len());
+        self.comp.fill(0.0);
         let mut stats = Stats::default();
         if t0 == t1 {
             return Ok(Outcome {
@@ -296,6 +307,7 @@ impl Dop853 {
                 observer.on_step(&view)
             };
             y.copy_from_slice(&self.y_new);
+            std::mem::swap(&mut self.comp, &mut self.comp_new);
             self.k.copy_within(12 * n..13 * n, 0);
             self.g_old.copy_from_slice(&self.g_new);
             t = t_new;
@@ -344,6 +356,7 @@ impl Dop853 {
             return Err(IntegrationError::NonFiniteInput);
         }
         self.reserve(n, 0);
+        self.comp.fill(0.0);
         let mut stats = Stats::default();
         let need_dense = observer.wants_dense();
         let h = (t1 - t0) / steps as f64;
@@ -372,6 +385,7 @@ impl Dop853 {
             };
             let flow = observer.on_step(&view);
             y.copy_from_slice(&self.y_new);
+            std::mem::swap(&mut self.comp, &mut self.comp_new);
             self.k.copy_within(12 * n..13 * n, 0);
             stats.accepted += 1;
             stats.last_step = h.abs();
@@ -390,19 +404,49 @@ impl Dop853 {
             combine(&mut self.y_tmp, y, h, A[s], done, n);
             sys.rhs(t + C[s] * h, &self.y_tmp, &mut rest[..n]);
         }
-        combine(&mut self.y_new, y, h, B, &self.k, n);
+        // y_new = y + h sum b_j k_j, compensated: the increment carries the
+        // rounding error of the previous update, and this update's own
+        // rounding error is kept for the next.
+        self.y_new.fill(0.0);
+        for &(j, b) in B {
+            for (o, kj) in self.y_new.iter_mut().zip(&self.k[j * n..(j + 1) * n]) {
+                *o += b * kj;
+            }
+        }
+        for ((o, c), (yi, ci)) in self
+            .y_new
+            .iter_mut()
+            .zip(self.comp_new.iter_mut())
+            .zip(y.iter().zip(&self.comp))
+        {
+            let inc = h * *o + ci;
+            *o = yi + inc;
+            *c = inc - (*o - yi);
+        }
+    }
+
+    /// Hairer's error norm blending the 5th- and 3rd-order estimators (the
+    /// larger of the two blocks' norms with [`Options::norm_split`]).
+    fn error_norm(&self, h: f64, y: &[f64], controlled: usize) -> f64 {
+        match self.options.norm_split {
+            Some(k) if k > 0 && k < controlled => {
+                self.block_norm(h, y, 0..k)
+                    .max(self.block_norm(h, y, k..controlled))
+            }
+            _ => self.block_norm(h, y, 0..controlled),
+        }
     }
 
     #[allow(clippy::needless_range_loop)] // y, y_new and the stage blocks share the index
-    /// Hairer's error norm blending the 5th- and 3rd-order estimators.
-    fn error_norm(&self, h: f64, y: &[f64], controlled: usize) -> f64 {
+    fn block_norm(&self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
+        let controlled = range.len();
         if controlled == 0 {
             return 0.0;
         }
         let n = self.n;
         let (rtol, atol) = (&self.options.rtol, &self.options.atol);
         let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..controlled {
+        for i in range {
             let sk = atol.at(i) + rtol.at(i) * y[i].abs().max(self.y_new[i].abs());
             let e5: f64 = E5.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();
             let e3: f64 = E3.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();

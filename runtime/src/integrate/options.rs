@@ -61,6 +61,12 @@ pub struct Options {
     /// The variational propagator uses this to leave the sensitivities out of
     /// the step-size control.
     pub controlled: Option<usize>,
+    /// Splits the controlled components in two blocks, `0..k` and
+    /// `k..controlled`, whose error norms are formed separately; a step is
+    /// accepted when both are at most 1 (`None`: one norm over all). The
+    /// variational propagator uses this so that 100 sensitivity entries do
+    /// not dilute the error of 10 states.
+    pub norm_split: Option<usize>,
     /// Maximum number of attempted steps (accepted plus rejected) per call.
     pub max_steps: usize,
     /// Largest step magnitude (`None`: the whole interval).
@@ -86,6 +92,7 @@ impl Options {
             rtol: Tol::Scalar(rtol),
             atol: Tol::Scalar(atol),
             controlled: None,
+            norm_split: None,
             max_steps: 100_000,
             h_max: None,
             h_min: 0.0,

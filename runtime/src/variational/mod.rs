@@ -82,11 +82,15 @@
 //!
 //! * Time-dependent inputs come through [`Inputs`]: `fill(t, p)` runs before
 //!   every model evaluation; [`NoInputs`] for none, or any `FnMut(t, &mut p)`.
-//! * By default only `y` is error-controlled
-//!   ([`SensitivityControl::StateOnly`]); then `S` rides on the steps `y`
-//!   chooses and is the exact derivative of the Runge-Kutta map with that
-//!   step sequence held fixed ("internal differentiation"). `Include` adds
-//!   the sensitivity entries to the error norm.
+//! * By default the sensitivities are error-controlled with 100 times the
+//!   state's tolerances ([`SensitivityControl::Scaled`]; on the max-radius
+//!   transfer at 1e-12 that costs 1.1-1.2x an uncontrolled propagation and
+//!   makes the STM about 10x more accurate, see BENCHMARKS.md).
+//!   [`SensitivityControl::StateOnly`] lets `S` ride on the steps `y`
+//!   chooses: it is then the exact derivative of the Runge-Kutta map with
+//!   that step sequence held fixed ("internal differentiation"), accurate to
+//!   far less than `y` (6e-10 against 4e-12 there). `Include` sets the
+//!   sensitivities' tolerances explicitly.
 //! * Events see `z = [y, S]` (the first `dim` entries are `y`), so at a
 //!   terminal event the caller has `S` there for the `dt = -dg/g'` correction.
 //! * [`central_differences`] differentiates any vector function by central

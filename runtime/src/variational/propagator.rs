@@ -15,6 +15,26 @@ pub enum SensitivityControl {
     /// The sensitivity entries are error-controlled too, with these scalar
     /// tolerances (`rtol`, `atol`).
     Include { rtol: f64, atol: f64 },
+    /// The sensitivity entries are error-controlled with `factor` times the
+    /// state's tolerances (for per-component state tolerances, their largest
+    /// entries): the sensitivities follow the tolerance the caller chose for
+    /// `y`, `factor` looser. The states and the sensitivities are measured by
+    /// separate norms ([`Options::norm_split`]), and a step must satisfy
+    /// both, so the states are as accurate as with `StateOnly`.
+    ///
+    /// [`Options::norm_split`]: crate::integrate::Options::norm_split
+    Scaled { factor: f64 },
+}
+
+impl Default for SensitivityControl {
+    /// `Scaled { factor: 100.0 }`, the propagator's default: on the
+    /// max-radius transfer at rtol = atol = 1e-12 it costs about 1.1-1.2x a
+    /// propagation whose sensitivities are not controlled, and its state
+    /// transition matrix is about 10x more accurate than theirs (see
+    /// BENCHMARKS.md, "Side by side with the peers").
+    fn default() -> Self {
+        SensitivityControl::Scaled { factor: 100.0 }
+    }
 }
 
 /// A model bundled with its parameters, input hook, tolerances and an
@@ -75,7 +95,7 @@ impl<'m, M: Model + ?Sized, I: Inputs> Propagator<'m, M, I> {
             inputs,
             p: params.to_vec(),
             integrator: Dop853::new(options.with_controlled(dim)),
-            sensitivity_control: SensitivityControl::StateOnly,
+            sensitivity_control: SensitivityControl::default(),
             state_tol,
             extended_tol: (Tol::Vector(Vec::new()), Tol::Vector(Vec::new())),
             z: Vec::new(),
@@ -241,8 +261,22 @@ impl<'m, M: Model + ?Sized, I: Inputs> Propagator<'m, M, I> {
                 self.integrator.options.controlled = Some(dim);
                 false
             }
-            SensitivityControl::Include { rtol, atol } => {
+            control @ (SensitivityControl::Include { .. } | SensitivityControl::Scaled { .. }) => {
+                let (rtol, atol) = match control {
+                    SensitivityControl::Include { rtol, atol } => (rtol, atol),
+                    SensitivityControl::Scaled { factor } => {
+                        let largest = |t: &Tol| (0..dim).fold(0.0f64, |a, i| a.max(t.at(i)));
+                        (
+                            factor * largest(&self.state_tol.0),
+                            factor * largest(&self.state_tol.1),
+                        )
+                    }
+                    SensitivityControl::StateOnly => unreachable!(),
+                };
                 self.fill_extended_tolerances(total, rtol, atol);
+                if matches!(control, SensitivityControl::Scaled { .. }) {
+                    self.integrator.options.norm_split = Some(dim);
+                }
                 std::mem::swap(&mut self.integrator.options.rtol, &mut self.extended_tol.0);
                 std::mem::swap(&mut self.integrator.options.atol, &mut self.extended_tol.1);
                 self.integrator.options.controlled = Some(total);
@@ -262,6 +296,7 @@ impl<'m, M: Model + ?Sized, I: Inputs> Propagator<'m, M, I> {
         let result = self
             .integrator
             .integrate(&mut sys, t0, t1, &mut self.z, events, observer);
+        self.integrator.options.norm_split = None;
         if extended {
             std::mem::swap(&mut self.integrator.options.rtol, &mut self.extended_tol.0);
             std::mem::swap(&mut self.integrator.options.atol, &mut self.extended_tol.1);
