@@ -56,7 +56,17 @@ const XF_REF: [f64; 10] = [
 const GUESS: [f64; 5] = [1.0, 0.0, 1.0, 1.0, 0.0];
 
 /// (median, minimum) per-call wall time of `f` over batches of ~10 ms.
-fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Duration, Duration) {
+/// Seconds, unrounded (a `Duration` keeps whole nanoseconds).
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+struct Secs(f64);
+
+impl Secs {
+    fn as_secs_f64(self) -> f64 {
+        self.0
+    }
+}
+
+fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Secs, Secs) {
     let start = Instant::now();
     black_box(f());
     let once = start.elapsed().max(Duration::from_nanos(20));
@@ -68,13 +78,13 @@ fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Duration, Duration) {
         for _ in 0..reps {
             black_box(f());
         }
-        samples.push(t.elapsed() / reps);
+        samples.push(t.elapsed().as_secs_f64() / f64::from(reps));
     }
-    samples.sort();
-    (samples[samples.len() / 2], samples[0])
+    samples.sort_by(f64::total_cmp);
+    (Secs(samples[samples.len() / 2]), Secs(samples[0]))
 }
 
-fn fmt(d: Duration) -> String {
+fn fmt(d: Secs) -> String {
     let s = d.as_secs_f64();
     if s < 1e-6 {
         format!("{:.1} ns", s * 1e9)
@@ -252,7 +262,11 @@ fn ensemble_costates(n: usize) -> Vec<[f64; 5]> {
 fn main() {
     let quick = std::env::var_os("COSTATE_PEERS_QUICK").is_some();
     let budget = Duration::from_millis(if quick { 150 } else { 800 });
-    let model = costate_models::registry::find("polar_mass").expect("polar_mass");
+    // The generated type itself (not `&dyn Model`), so that the integrator is
+    // compiled for it as heyoka's is for its system.
+    let model = &costate_models::polar::polar_mass::PolarMass;
+    let only = std::env::var("COSTATE_PEERS_ONLY").unwrap_or_default();
+    let run = |section: &str| only.is_empty() || only.split(',').any(|s| s == section);
     assert_eq!(
         model.order(),
         [
@@ -276,252 +290,273 @@ fn main() {
     let yref = y0(&LAM0_REF);
 
     // ---- 1a. state + costate propagation ------------------------------------
-    println!("\n## 1a. state+costate (10), 0 -> tf, from the reference costates\n");
-    println!("| rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
-    println!("|---|---|---|---|");
-    let mut rows_1a = Vec::new();
-    let tols = [
-        1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15, 1e-15,
-    ];
-    for tol in tols {
-        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
-        let mut y = yref;
-        match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
-            Ok(out) => {
-                let (med, min) = time(budget, || {
-                    let mut y = yref;
-                    prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap()
-                });
-                let err = err_ref(&y);
-                println!(
-                    "| {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
-                    out.stats.accepted,
-                    out.stats.rejected,
-                    fmt(med),
-                    fmt(min)
-                );
-                rows_1a.push((tol, med, err));
+    if run("1a") {
+        println!("\n## 1a. state+costate (10), 0 -> tf, from the reference costates\n");
+        println!("| rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
+        println!("|---|---|---|---|");
+        let mut rows_1a = Vec::new();
+        let tols = [
+            1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15,
+            1e-15,
+        ];
+        for tol in tols {
+            let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+            let mut y = yref;
+            match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
+                Ok(out) => {
+                    let (med, min) = time(budget, || {
+                        let mut y = yref;
+                        prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap()
+                    });
+                    let err = err_ref(&y);
+                    println!(
+                        "| {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                        out.stats.accepted,
+                        out.stats.rejected,
+                        fmt(med),
+                        fmt(min)
+                    );
+                    rows_1a.push((tol, med, err));
+                }
+                Err(e) => println!("| {tol:.0e} | fails: {e} | | |"),
             }
-            Err(e) => println!("| {tol:.0e} | fails: {e} | | |"),
+        }
+        for target in [7.1e-10, 2.4e-13, 4.4e-15] {
+            // The cheapest setting that reaches the error heyoka reaches at its
+            // 1e-8, 1e-12 and (with the STM) tightest settings.
+            match rows_1a
+                .iter()
+                .filter(|r| r.2 <= target)
+                .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+            {
+                Some((tol, med, err)) => println!(
+                    "\nat err <= {target:.1e}: rtol {tol:.0e}, {} (err {err:.1e})",
+                    fmt(*med)
+                ),
+                None => println!("\nat err <= {target:.1e}: not reached"),
+            }
         }
     }
-    for target in [7.1e-10, 2.4e-13, 4.4e-15] {
-        // The cheapest setting that reaches the error heyoka reaches at its
-        // 1e-8, 1e-12 and (with the STM) tightest settings.
-        match rows_1a
-            .iter()
-            .filter(|r| r.2 <= target)
-            .min_by(|a, b| a.1.cmp(&b.1))
-        {
-            Some((tol, med, err)) => println!(
-                "\nat err <= {target:.1e}: rtol {tol:.0e}, {} (err {err:.1e})",
-                fmt(*med)
-            ),
-            None => println!("\nat err <= {target:.1e}: not reached"),
-        }
-    }
-
     // ---- 1b. full STM ---------------------------------------------------------
-    println!("\n## 1b. + full 10x10 STM (110)\n");
-    let tight = 1e-15;
-    let mut phi_ref = vec![0.0; 100];
-    {
-        let mut prop = Propagator::new(model, &PARAMS, Options::new(tight, tight))
-            .unwrap()
-            .with_sensitivity_control(SensitivityControl::Include {
-                rtol: tight,
-                atol: tight,
-            });
-        let mut y = yref;
-        let out = prop
-            .propagate_stm(0.0, TF, &mut y, &mut phi_ref, &mut [])
-            .unwrap();
-        println!(
+    if run("1b") {
+        println!("\n## 1b. + full 10x10 STM (110)\n");
+        let tight = 1e-15;
+        let mut phi_ref = vec![0.0; 100];
+        {
+            let mut prop = Propagator::new(model, &PARAMS, Options::new(tight, tight))
+                .unwrap()
+                .with_sensitivity_control(SensitivityControl::Include {
+                    rtol: tight,
+                    atol: tight,
+                });
+            let mut y = yref;
+            let out = prop
+                .propagate_stm(0.0, TF, &mut y, &mut phi_ref, &mut [])
+                .unwrap();
+            println!(
             "STM reference: sensitivities error-controlled at rtol = atol = {tight:.0e}, {} steps, err x(tf) {:.1e}, max |Phi| {:.2}",
             out.stats.accepted,
             err_ref(&y),
             phi_ref.iter().fold(0.0f64, |a, v| a.max(v.abs()))
         );
-    }
-    println!("\n| control | rtol = atol | steps (rejected) | time median (min) | / state-only 1e-12 | err x(tf) | err STM |");
-    println!("|---|---|---|---|---|---|---|");
-    let mut base_stm = None;
-    let mut rows_1b = Vec::new();
-    let stm_cases: Vec<(&str, f64, SensitivityControl)> = {
-        let mut v = Vec::new();
-        for tol in [1e-12, 1e-8, 1e-13, 1e-14] {
-            v.push(("state only", tol, SensitivityControl::StateOnly));
         }
-        for tol in [1e-8, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14] {
-            v.push((
-                "included",
-                tol,
-                SensitivityControl::Include {
-                    rtol: tol,
-                    atol: tol,
-                },
-            ));
-        }
-        v
-    };
-    for (label, tol, control) in stm_cases {
-        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol))
-            .unwrap()
-            .with_sensitivity_control(control);
-        let mut phi = vec![0.0; 100];
-        let mut y = yref;
-        let out = prop
-            .propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
-            .unwrap();
-        let (med, min) = time(budget, || {
-            let mut y = yref;
-            prop.propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+        println!("\n| control | rtol = atol | steps (rejected) | time median (min) | / state-only 1e-12 | err x(tf) | err STM |");
+        println!("|---|---|---|---|---|---|---|");
+        let mut base_stm = None;
+        let mut rows_1b = Vec::new();
+        let stm_cases: Vec<(&str, f64, SensitivityControl)> = {
+            let mut v = Vec::new();
+            for tol in [1e-12, 1e-8, 1e-13, 1e-14] {
+                v.push(("state only", tol, SensitivityControl::StateOnly));
+            }
+            for tol in [1e-12, 1e-8, 1e-13] {
+                for factor in [1000.0, 100.0, 10.0] {
+                    v.push((
+                        if factor == 1000.0 {
+                            "scaled x1000"
+                        } else if factor == 100.0 {
+                            "scaled x100 (default)"
+                        } else {
+                            "scaled x10"
+                        },
+                        tol,
+                        SensitivityControl::Scaled { factor },
+                    ));
+                }
+            }
+            for tol in [1e-8, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14] {
+                v.push((
+                    "included",
+                    tol,
+                    SensitivityControl::Include {
+                        rtol: tol,
+                        atol: tol,
+                    },
+                ));
+            }
+            v
+        };
+        for (label, tol, control) in stm_cases {
+            let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol))
                 .unwrap()
-        });
-        let b = *base_stm.get_or_insert(med);
-        let e_stm = max_diff(&phi, &phi_ref);
-        println!(
-            "| {label} | {tol:.0e} | {} ({}) | {} ({}) | {:.2} | {:.1e} | {:.1e} |",
-            out.stats.accepted,
-            out.stats.rejected,
-            fmt(med),
-            fmt(min),
-            med.as_secs_f64() / b.as_secs_f64(),
-            err_ref(&y),
-            e_stm
-        );
-        rows_1b.push((label, tol, med, e_stm));
-    }
-
-    // ---- 1c. Newton ---------------------------------------------------------
-    println!("\n## 1c. the peers' Newton loop from {GUESS:?}\n");
-    println!("| partials | rtol = atol | iterations | propagations | |res| | err lam0 | time median (min) |");
-    println!("|---|---|---|---|---|---|---|");
-    for tol in [1e-12, 1e-8] {
-        for (label, partials) in [
-            ("full STM (110)", Partials::FullStm),
-            ("5 costate columns (60)", Partials::Costates),
-        ] {
-            let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
-            let (z, it, nres, calls) = newton(&mut prop, partials, GUESS);
-            let (med, min) = time(budget, || newton(&mut prop, partials, GUESS));
+                .with_sensitivity_control(control);
+            let mut phi = vec![0.0; 100];
+            let mut y = yref;
+            let out = prop
+                .propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+                .unwrap();
+            let (med, min) = time(budget, || {
+                let mut y = yref;
+                prop.propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+                    .unwrap()
+            });
+            let b = *base_stm.get_or_insert(med);
+            let e_stm = max_diff(&phi, &phi_ref);
             println!(
-                "| {label} | {tol:.0e} | {it} | {calls} | {nres:.1e} | {:.1e} | {} ({}) |",
-                max_diff(&z, &LAM0_REF),
+                "| {label} | {tol:.0e} | {} ({}) | {} ({}) | {:.2} | {:.1e} | {:.1e} |",
+                out.stats.accepted,
+                out.stats.rejected,
                 fmt(med),
-                fmt(min)
+                fmt(min),
+                med.as_secs_f64() / b.as_secs_f64(),
+                err_ref(&y),
+                e_stm
+            );
+            rows_1b.push((label, tol, med, e_stm));
+        }
+    }
+    // ---- 1c. Newton ---------------------------------------------------------
+    if run("1c") {
+        println!("\n## 1c. the peers' Newton loop from {GUESS:?}\n");
+        println!("| partials | rtol = atol | iterations | propagations | |res| | err lam0 | time median (min) |");
+        println!("|---|---|---|---|---|---|---|");
+        for tol in [1e-12, 1e-8] {
+            for (label, partials) in [
+                ("full STM (110)", Partials::FullStm),
+                ("5 costate columns (60)", Partials::Costates),
+            ] {
+                let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+                let (z, it, nres, calls) = newton(&mut prop, partials, GUESS);
+                let (med, min) = time(budget, || newton(&mut prop, partials, GUESS));
+                println!(
+                    "| {label} | {tol:.0e} | {it} | {calls} | {nres:.1e} | {:.1e} | {} ({}) |",
+                    max_diff(&z, &LAM0_REF),
+                    fmt(med),
+                    fmt(min)
+                );
+            }
+        }
+    }
+    // ---- 2. evaluation cost ---------------------------------------------------
+    if run("2") {
+        println!("\n## 2. evaluation cost per call (input perturbed every call)\n");
+        println!("| model | what | ns median (min) | / rhs |");
+        println!("|---|---|---|---|");
+        let mr_point = [1.2, 0.7, 0.1, 0.9, 0.85, 1.5, 0.0, -0.4, 1.8, -0.3];
+        let cart_point = [
+            1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2,
+        ];
+        let launch_point = [
+            1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1,
+        ];
+        for (name, point, params) in [
+            ("polar_mass", &mr_point[..], &PARAMS[..]),
+            ("cartesian_mass", &cart_point[..], &[1.0, 0.01, 1.0][..]),
+            ("launch_singular_free", &launch_point[..], &[1.0, 0.01][..]),
+        ] {
+            let Some(m) = costate_models::registry::find(name) else {
+                println!("| {name} | not registered | | |");
+                continue;
+            };
+            let dim = m.dim();
+            let mut y = point.to_vec();
+            let mut dy = vec![0.0; dim];
+            let mut jac = vec![0.0; dim * dim];
+            let mut flip = 1e-12;
+            let (rhs_med, rhs_min) = time(budget, || {
+                y[0] += flip;
+                flip = -flip;
+                m.rhs(0.0, black_box(&y), params, &mut dy);
+                dy[dim - 1]
+            });
+            let (rj_med, rj_min) = time(budget, || {
+                y[0] += flip;
+                flip = -flip;
+                m.rhs_and_jacobian(0.0, black_box(&y), params, &mut dy, &mut jac);
+                jac[dim * dim - 1]
+            });
+            let nnz = m.jacobian_nnz();
+            let mut values = vec![0.0; nnz];
+            let (sp_med, sp_min) = time(budget, || {
+                y[0] += flip;
+                flip = -flip;
+                m.rhs_and_jacobian_sparse(0.0, black_box(&y), params, &mut dy, &mut values);
+                values[nnz - 1]
+            });
+            let r = |d: Secs| d.as_secs_f64() / rhs_med.as_secs_f64();
+            println!(
+                "| {name} | rhs | {:.1} ({:.1}) | 1.00 |",
+                rhs_med.as_secs_f64() * 1e9,
+                rhs_min.as_secs_f64() * 1e9
+            );
+            println!(
+                "| {name} | rhs + dense Jacobian | {:.1} ({:.1}) | {:.2} |",
+                rj_med.as_secs_f64() * 1e9,
+                rj_min.as_secs_f64() * 1e9,
+                r(rj_med)
+            );
+            println!(
+                "| {name} | rhs + sparse Jacobian ({nnz} of {} entries) | {:.1} ({:.1}) | {:.2} |",
+                dim * dim,
+                sp_med.as_secs_f64() * 1e9,
+                sp_min.as_secs_f64() * 1e9,
+                r(sp_med)
             );
         }
     }
-
-    // ---- 2. evaluation cost ---------------------------------------------------
-    println!("\n## 2. evaluation cost per call (input perturbed every call)\n");
-    println!("| model | what | ns median (min) | / rhs |");
-    println!("|---|---|---|---|");
-    let mr_point = [1.2, 0.7, 0.1, 0.9, 0.85, 1.5, 0.0, -0.4, 1.8, -0.3];
-    let cart_point = [
-        1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 1.0, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1, 0.2,
-    ];
-    let launch_point = [
-        1.0, 0.1, 0.05, -0.05, 1.0, 0.02, 0.3, -0.2, 0.1, 0.5, 0.4, -0.1,
-    ];
-    for (name, point, params) in [
-        ("polar_mass", &mr_point[..], &PARAMS[..]),
-        ("cartesian_mass", &cart_point[..], &[1.0, 0.01, 1.0][..]),
-        ("launch_singular_free", &launch_point[..], &[1.0, 0.01][..]),
-    ] {
-        let Some(m) = costate_models::registry::find(name) else {
-            println!("| {name} | not registered | | |");
-            continue;
-        };
-        let dim = m.dim();
-        let mut y = point.to_vec();
-        let mut dy = vec![0.0; dim];
-        let mut jac = vec![0.0; dim * dim];
-        let mut flip = 1e-12;
-        let (rhs_med, rhs_min) = time(budget, || {
-            y[0] += flip;
-            flip = -flip;
-            m.rhs(0.0, black_box(&y), params, &mut dy);
-            dy[dim - 1]
-        });
-        let (rj_med, rj_min) = time(budget, || {
-            y[0] += flip;
-            flip = -flip;
-            m.rhs_and_jacobian(0.0, black_box(&y), params, &mut dy, &mut jac);
-            jac[dim * dim - 1]
-        });
-        let nnz = m.jacobian_nnz();
-        let mut values = vec![0.0; nnz];
-        let (sp_med, sp_min) = time(budget, || {
-            y[0] += flip;
-            flip = -flip;
-            m.rhs_and_jacobian_sparse(0.0, black_box(&y), params, &mut dy, &mut values);
-            values[nnz - 1]
-        });
-        let r = |d: Duration| d.as_secs_f64() / rhs_med.as_secs_f64();
-        println!(
-            "| {name} | rhs | {:.1} ({:.1}) | 1.00 |",
-            rhs_med.as_secs_f64() * 1e9,
-            rhs_min.as_secs_f64() * 1e9
-        );
-        println!(
-            "| {name} | rhs + dense Jacobian | {:.1} ({:.1}) | {:.2} |",
-            rj_med.as_secs_f64() * 1e9,
-            rj_min.as_secs_f64() * 1e9,
-            r(rj_med)
-        );
-        println!(
-            "| {name} | rhs + sparse Jacobian ({nnz} of {} entries) | {:.1} ({:.1}) | {:.2} |",
-            dim * dim,
-            sp_med.as_secs_f64() * 1e9,
-            sp_min.as_secs_f64() * 1e9,
-            r(sp_med)
-        );
-    }
-
     // ---- 4. ensembles ---------------------------------------------------------
-    let n = 1000;
-    let lams = ensemble_costates(n);
-    println!(
+    if run("4") {
+        let n = 1000;
+        let lams = ensemble_costates(n);
+        println!(
         "\n## 4. ensemble of {n} max-radius trajectories (costates x (1 + U(-0.05, 0.05))), load {}\n",
         uptime()
     );
-    println!("| what | rtol = atol | threads | trajectories/s median (min time) | / 1 thread | err central | max diff vs sequential |");
-    println!("|---|---|---|---|---|---|---|");
-    let threads_avail = std::thread::available_parallelism().map_or(1, |n| n.get());
-    for tol in [1e-12, 1e-8] {
-        let options = Options::new(tol, tol);
-        let mut states0 = Vec::with_capacity(n * 10);
-        for lam in &lams {
-            states0.extend_from_slice(&y0(lam));
-        }
-        // Central trajectory's error (same code path, one item).
-        let mut central = yref;
-        let mut out1: Vec<Result<Outcome, IntegrationError>> =
-            vec![Err(IntegrationError::InvalidOption)];
-        Ensemble::new(1)
-            .propagate(model, &PARAMS, &options, 0.0, TF, &mut central, &mut out1)
-            .unwrap();
-        let mut seq = states0.clone();
-        let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..n)
-            .map(|_| Err(IntegrationError::InvalidOption))
-            .collect();
-        Ensemble::new(1)
-            .propagate(model, &PARAMS, &options, 0.0, TF, &mut seq, &mut outs)
-            .unwrap();
-        assert!(outs.iter().all(|o| o.is_ok()));
-        let mut base = None;
-        for threads in [1, threads_avail] {
-            let ens = Ensemble::new(threads);
-            let mut states = states0.clone();
-            let (med, min) = time(budget.max(Duration::from_millis(300)), || {
-                states.copy_from_slice(&states0);
-                ens.propagate(model, &PARAMS, &options, 0.0, TF, &mut states, &mut outs)
-                    .unwrap();
-            });
-            let b = *base.get_or_insert(med);
-            println!(
+        println!("| what | rtol = atol | threads | trajectories/s median (min time) | / 1 thread | err central | max diff vs sequential |");
+        println!("|---|---|---|---|---|---|---|");
+        let threads_avail = std::thread::available_parallelism().map_or(1, |n| n.get());
+        for tol in [1e-12, 1e-8] {
+            let options = Options::new(tol, tol);
+            let mut states0 = Vec::with_capacity(n * 10);
+            for lam in &lams {
+                states0.extend_from_slice(&y0(lam));
+            }
+            // Central trajectory's error (same code path, one item).
+            let mut central = yref;
+            let mut out1: Vec<Result<Outcome, IntegrationError>> =
+                vec![Err(IntegrationError::InvalidOption)];
+            Ensemble::new(1)
+                .propagate(model, &PARAMS, &options, 0.0, TF, &mut central, &mut out1)
+                .unwrap();
+            let mut seq = states0.clone();
+            let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..n)
+                .map(|_| Err(IntegrationError::InvalidOption))
+                .collect();
+            Ensemble::new(1)
+                .propagate(model, &PARAMS, &options, 0.0, TF, &mut seq, &mut outs)
+                .unwrap();
+            assert!(outs.iter().all(|o| o.is_ok()));
+            let mut base = None;
+            for threads in [1, threads_avail] {
+                let ens = Ensemble::new(threads);
+                let mut states = states0.clone();
+                let (med, min) = time(budget.max(Duration::from_millis(300)), || {
+                    states.copy_from_slice(&states0);
+                    ens.propagate(model, &PARAMS, &options, 0.0, TF, &mut states, &mut outs)
+                        .unwrap();
+                });
+                let b = *base.get_or_insert(med);
+                println!(
                 "| state+costate (10) | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | {:.1e} | {:.1e} |",
                 n as f64 / med.as_secs_f64(),
                 fmt(min),
@@ -529,50 +564,50 @@ fn main() {
                 err_ref(&central),
                 max_diff(&states, &seq)
             );
-        }
-        for (label, control) in [
-            (
-                "+ full STM (110), state only",
-                SensitivityControl::StateOnly,
-            ),
-            (
-                "+ full STM (110), included",
-                SensitivityControl::Include {
-                    rtol: tol,
-                    atol: tol,
-                },
-            ),
-        ] {
-            let mut stms = vec![0.0; n * 100];
-            let mut base = None;
-            for threads in [1, threads_avail] {
-                let ens = Ensemble::new(threads);
-                let mut states = states0.clone();
-                let (med, min) = time(budget.max(Duration::from_millis(300)), || {
-                    states.copy_from_slice(&states0);
-                    ens.propagate_stm(
-                        model,
-                        &PARAMS,
-                        &options,
-                        control,
-                        0.0,
-                        TF,
-                        &mut states,
-                        &mut stms,
-                        &mut outs,
-                    )
-                    .unwrap();
-                });
-                let b = *base.get_or_insert(med);
-                println!(
-                    "| {label} | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | - | - |",
-                    n as f64 / med.as_secs_f64(),
-                    fmt(min),
-                    b.as_secs_f64() / med.as_secs_f64(),
-                );
+            }
+            for (label, control) in [
+                (
+                    "+ full STM (110), state only",
+                    SensitivityControl::StateOnly,
+                ),
+                (
+                    "+ full STM (110), included",
+                    SensitivityControl::Include {
+                        rtol: tol,
+                        atol: tol,
+                    },
+                ),
+            ] {
+                let mut stms = vec![0.0; n * 100];
+                let mut base = None;
+                for threads in [1, threads_avail] {
+                    let ens = Ensemble::new(threads);
+                    let mut states = states0.clone();
+                    let (med, min) = time(budget.max(Duration::from_millis(300)), || {
+                        states.copy_from_slice(&states0);
+                        ens.propagate_stm(
+                            model,
+                            &PARAMS,
+                            &options,
+                            control,
+                            0.0,
+                            TF,
+                            &mut states,
+                            &mut stms,
+                            &mut outs,
+                        )
+                        .unwrap();
+                    });
+                    let b = *base.get_or_insert(med);
+                    println!(
+                        "| {label} | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | - | - |",
+                        n as f64 / med.as_secs_f64(),
+                        fmt(min),
+                        b.as_secs_f64() / med.as_secs_f64(),
+                    );
+                }
             }
         }
     }
-    let _ = rows_1b;
     println!("\nload average at end: {}", uptime());
 }

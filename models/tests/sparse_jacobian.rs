@@ -6,7 +6,6 @@
 use costate_runtime::ensemble::Ensemble;
 use costate_runtime::integrate::{IntegrationError, Options, Outcome};
 use costate_runtime::variational::Propagator;
-use costate_runtime::Model;
 
 /// splitmix64 mapped to [-1, 1).
 struct Rng(u64);
