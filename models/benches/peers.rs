@@ -17,7 +17,10 @@
 //! machine is shared, so absolute times are noisy; `uptime` is printed.
 //!
 //! Environment: `COSTATE_PEERS_QUICK=1` runs the short configuration (fewer
-//! batches); `COSTATE_ENSEMBLE_COSTATES=FILE` reads the ensemble's initial
+//! batches); `COSTATE_PEERS_ONLY=1a,1b,1c,2,4` runs only those sections;
+//! `COSTATE_STM_REF=FILE` reads an external reference STM (100 numbers,
+//! row-major d y_i(tf)/d y_j(0), e.g. from the peers' integrator at its
+//! tightest tolerance) and measures the STM errors against it; `COSTATE_ENSEMBLE_COSTATES=FILE` reads the ensemble's initial
 //! costates (one trajectory a line, five numbers lam_r lam_theta lam_u lam_v
 //! lam_m) so that they are exactly the peers' (the heyoka ensemble script
 //! draws them with numpy's generator); without it the same distribution is
@@ -283,6 +286,37 @@ fn main() {
         ]
     );
     assert_eq!(model.param_order(), ["gm", "thrust", "mdot"]);
+    if let Some(calls) = std::env::var("COSTATE_PEERS_FIXED")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        // Fixed work, for CPU-time comparisons of builds (user time depends
+        // less on the machine's load than wall time): `calls` propagations
+        // at rtol = atol = 1e-13, or full-STM propagations at 1e-12 with
+        // COSTATE_PEERS_FIXED_STM set.
+        let stm = std::env::var_os("COSTATE_PEERS_FIXED_STM").is_some();
+        let tol = if stm { 1e-12 } else { 1e-13 };
+        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+        let mut phi = vec![0.0; 100];
+        let mut acc = 0.0;
+        let start = Instant::now();
+        for _ in 0..calls {
+            let mut y = y0(&LAM0_REF);
+            if stm {
+                prop.propagate_stm(0.0, TF, &mut y, &mut phi, &mut [])
+                    .unwrap();
+            } else {
+                prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap();
+            }
+            acc += y[0];
+        }
+        println!(
+            "{calls} propagations, mean r(tf) {}, wall {:.3} s",
+            acc / calls as f64,
+            start.elapsed().as_secs_f64()
+        );
+        return;
+    }
     println!(
         "costate on the peers' work; load average at start: {}",
         uptime()
@@ -297,7 +331,7 @@ fn main() {
         let mut rows_1a = Vec::new();
         let tols = [
             1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15,
-            1e-15,
+            1e-15, 5e-16, 2e-16,
         ];
         for tol in tols {
             let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
@@ -360,6 +394,22 @@ fn main() {
             phi_ref.iter().fold(0.0f64, |a, v| a.max(v.abs()))
         );
         }
+        if let Ok(path) = std::env::var("COSTATE_STM_REF") {
+            // An independent reference (the peers' integrator at its tightest
+            // setting), row-major d y_i(tf) / d y_j(0).
+            let text = std::fs::read_to_string(&path).expect("COSTATE_STM_REF");
+            let rows: Vec<f64> = text
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect();
+            assert_eq!(rows.len(), 100, "{path}: 100 numbers");
+            let other: Vec<f64> = (0..100).map(|c| rows[(c % 10) * 10 + c / 10]).collect();
+            println!(
+                "external STM reference read: differs from the one above by {:.1e}; used below",
+                max_diff(&other, &phi_ref)
+            );
+            phi_ref = other;
+        }
         println!("\n| control | rtol = atol | steps (rejected) | time median (min) | / state-only 1e-12 | err x(tf) | err STM |");
         println!("|---|---|---|---|---|---|---|");
         let mut base_stm = None;
@@ -369,7 +419,7 @@ fn main() {
             for tol in [1e-12, 1e-8, 1e-13, 1e-14] {
                 v.push(("state only", tol, SensitivityControl::StateOnly));
             }
-            for tol in [1e-12, 1e-8, 1e-13] {
+            for tol in [1e-12, 1e-8, 1e-13, 1e-14] {
                 for factor in [1000.0, 100.0, 10.0] {
                     v.push((
                         if factor == 1000.0 {
@@ -384,7 +434,7 @@ fn main() {
                     ));
                 }
             }
-            for tol in [1e-8, 1e-10, 1e-11, 1e-12, 1e-13, 1e-14] {
+            for tol in [1e-8, 1e-10, 1e-11, 1e-12, 1e-13, 5e-14, 1e-14] {
                 v.push((
                     "included",
                     tol,

@@ -2,7 +2,9 @@
 
 use super::events::brent;
 use super::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_DENSE};
-use super::{DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView};
+use super::{
+    DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView, Tol,
+};
 
 /// Counters of one integration call.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -64,6 +66,9 @@ pub struct Dop853 {
     comp: Vec<f64>,
     /// The same for `y_new` (becomes `comp` when the step is accepted).
     comp_new: Vec<f64>,
+    /// Scratch of the error norm: the 5th- and 3rd-order estimators.
+    err5: Vec<f64>,
+    err3: Vec<f64>,
     y_tmp: Vec<f64>,
     y_event: Vec<f64>,
     dense: DenseOutput,
@@ -76,8 +81,15 @@ pub struct Dop853 {
 /// (smaller rounding error than accumulating onto `y`).
 #[inline]
 fn combine(out: &mut [f64], y: &[f64], h: f64, row: &[(usize, f64)], k: &[f64], n: usize) {
-    out.fill(0.0);
-    for &(j, a) in row {
+    let out = &mut out[..n];
+    let Some((&(j0, a0), rest)) = row.split_first() else {
+        out.copy_from_slice(&y[..n]);
+        return;
+    };
+    for (o, kj) in out.iter_mut().zip(&k[j0 * n..(j0 + 1) * n]) {
+        *o = a0 * kj;
+    }
+    for &(j, a) in rest {
         for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
             *o += a * kj;
         }
@@ -102,6 +114,8 @@ impl Dop853 {
             y_new: Vec::new(),
             comp: Vec::new(),
             comp_new: Vec::new(),
+            err5: Vec::new(),
+            err3: Vec::new(),
             y_tmp: Vec::new(),
             y_event: Vec::new(),
             dense: DenseOutput::new(),
@@ -119,6 +133,8 @@ impl Dop853 {
         self.y_new.resize(n, 0.0);
         self.comp.resize(n, 0.0);
         self.comp_new.resize(n, 0.0);
+        self.err5.resize(n, 0.0);
+        self.err3.resize(n, 0.0);
         self.y_tmp.resize(n, 0.0);
         self.y_event.resize(n, 0.0);
         self.dense.resize(n);
@@ -242,7 +258,8 @@ impl Dop853 {
                 }
                 continue;
             }
-            let fac11 = err.powf(0.125);
+            // err^(1/8) by three square roots (cheaper than powf).
+            let fac11 = err.sqrt().sqrt().sqrt();
             let fac = (fac11 / safety).clamp(fac_min, fac_max);
             let mut h_new = h / fac;
             if err > 1.0 {
@@ -407,8 +424,11 @@ impl Dop853 {
         // y_new = y + h sum b_j k_j, compensated: the increment carries the
         // rounding error of the previous update, and this update's own
         // rounding error is kept for the next.
-        self.y_new.fill(0.0);
-        for &(j, b) in B {
+        let (&(j0, b0), rest) = B.split_first().expect("nonempty weights");
+        for (o, kj) in self.y_new.iter_mut().zip(&self.k[j0 * n..(j0 + 1) * n]) {
+            *o = b0 * kj;
+        }
+        for &(j, b) in rest {
             for (o, kj) in self.y_new.iter_mut().zip(&self.k[j * n..(j + 1) * n]) {
                 *o += b * kj;
             }
@@ -427,7 +447,7 @@ impl Dop853 {
 
     /// Hairer's error norm blending the 5th- and 3rd-order estimators (the
     /// larger of the two blocks' norms with [`Options::norm_split`]).
-    fn error_norm(&self, h: f64, y: &[f64], controlled: usize) -> f64 {
+    fn error_norm(&mut self, h: f64, y: &[f64], controlled: usize) -> f64 {
         match self.options.norm_split {
             Some(k) if k > 0 && k < controlled => {
                 self.block_norm(h, y, 0..k)
@@ -437,21 +457,50 @@ impl Dop853 {
         }
     }
 
-    #[allow(clippy::needless_range_loop)] // y, y_new and the stage blocks share the index
-    fn block_norm(&self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
+    /// The norm over components `range`. The two estimators are formed a
+    /// stage block at a time (contiguous, vectorizable) into scratch.
+    fn block_norm(&mut self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
         let controlled = range.len();
         if controlled == 0 {
             return 0.0;
         }
         let n = self.n;
-        let (rtol, atol) = (&self.options.rtol, &self.options.atol);
+        let (lo, hi) = (range.start, range.end);
+        let (e5, e3) = (&mut self.err5[lo..hi], &mut self.err3[lo..hi]);
+        for (buf, row) in [(&mut *e5, E5), (&mut *e3, E3)] {
+            let (&(j0, c0), rest) = row.split_first().expect("nonempty estimator");
+            for (o, kj) in buf.iter_mut().zip(&self.k[j0 * n + lo..j0 * n + hi]) {
+                *o = c0 * kj;
+            }
+            for &(j, c) in rest {
+                for (o, kj) in buf.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
+                    *o += c * kj;
+                }
+            }
+        }
+        let (y, y_new) = (&y[lo..hi], &self.y_new[lo..hi]);
         let (mut err5, mut err3) = (0.0, 0.0);
-        for i in range {
-            let sk = atol.at(i) + rtol.at(i) * y[i].abs().max(self.y_new[i].abs());
-            let e5: f64 = E5.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();
-            let e3: f64 = E3.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();
-            err5 += (e5 / sk) * (e5 / sk);
-            err3 += (e3 / sk) * (e3 / sk);
+        match (&self.options.rtol, &self.options.atol) {
+            (Tol::Scalar(rtol), Tol::Scalar(atol)) => {
+                for (((a, b), e5), e3) in y.iter().zip(y_new).zip(e5.iter()).zip(e3.iter()) {
+                    let sk = 1.0 / (atol + rtol * a.abs().max(b.abs()));
+                    err5 += (e5 * sk) * (e5 * sk);
+                    err3 += (e3 * sk) * (e3 * sk);
+                }
+            }
+            (rtol, atol) => {
+                for (i, (((a, b), e5), e3)) in y
+                    .iter()
+                    .zip(y_new)
+                    .zip(e5.iter())
+                    .zip(e3.iter())
+                    .enumerate()
+                {
+                    let sk = 1.0 / (atol.at(lo + i) + rtol.at(lo + i) * a.abs().max(b.abs()));
+                    err5 += (e5 * sk) * (e5 * sk);
+                    err3 += (e3 * sk) * (e3 * sk);
+                }
+            }
         }
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {
