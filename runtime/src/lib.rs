@@ -10,6 +10,7 @@ pub mod baseline;
 pub mod check;
 pub mod ensemble;
 pub mod integrate;
+pub mod lanes;
 pub mod model;
 pub mod newton;
 pub mod shooting;

@@ -175,6 +175,39 @@ pub trait Model: Send + Sync {
     ) {
         self.rhs_and_jacobian(t, y, p, dy, values);
     }
+    /// [`Model::rhs_and_jacobian_sparse`] at four points at once, one per
+    /// lane of [`F64x4`](crate::lanes::F64x4): `y[i].0[l]` is `y_i` of point
+    /// `l` (`dim` entries), `dy` likewise, `values[k].0[l]` entry `k` of the
+    /// pattern at point `l` (`jacobian_nnz` entries); `t` and `p` are shared.
+    /// Generated models evaluate the four points in one straight-line
+    /// program over the lanes (vector arithmetic) when the model uses only
+    /// operations that act lane by lane (no `min`, `max`, `sign`, `atan2`, or
+    /// powers with a variable exponent); the default, and those models, make
+    /// four scalar calls (the default allocates its scratch per call: a
+    /// fallback for hand-written models, not a hot path).
+    fn rhs_and_jacobian_sparse_x4(
+        &self,
+        t: f64,
+        y: &[crate::lanes::F64x4],
+        p: &[f64],
+        dy: &mut [crate::lanes::F64x4],
+        values: &mut [crate::lanes::F64x4],
+    ) {
+        let (dim, nnz) = (self.dim(), self.jacobian_nnz());
+        let (mut yl, mut dyl, mut vl) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; nnz]);
+        for lane in 0..4 {
+            for (a, b) in yl.iter_mut().zip(y) {
+                *a = b.0[lane];
+            }
+            self.rhs_and_jacobian_sparse(t, &yl, p, &mut dyl, &mut vl);
+            for (a, b) in dy.iter_mut().zip(&dyl) {
+                a.0[lane] = *b;
+            }
+            for (a, b) in values.iter_mut().zip(&vl) {
+                a.0[lane] = *b;
+            }
+        }
+    }
     /// Jacobian `d rhs / d p`, row-major, `dim * n_params` (for parameter unknowns).
     fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
     /// Value of the Hamiltonian with the control law substituted.
