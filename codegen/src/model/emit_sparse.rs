@@ -11,7 +11,7 @@
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
-use crate::{ExprId, Program, Sym};
+use crate::{ExprId, Func, Node, Op2, Program, Sym};
 
 use super::derive::Derived;
 
@@ -75,6 +75,7 @@ pub fn emit(d: &Derived) -> TokenStream {
     } else {
         quote!(_t: f64)
     };
+    let x4 = emit_x4(d, &outputs, &used, dim, np, nnz);
     let rows = pattern.iter().map(|&(i, _)| Literal::u32_unsuffixed(i));
     let cols = pattern.iter().map(|&(_, j)| Literal::u32_unsuffixed(j));
     let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
@@ -86,6 +87,88 @@ pub fn emit(d: &Derived) -> TokenStream {
         }
         #[inline]
         fn rhs_and_jacobian_sparse(&self, #t_arg, y: &[f64], p: &[f64], dy: &mut [f64], values: &mut [f64]) {
+            debug_assert_eq!(y.len(), #dim_l);
+            debug_assert_eq!(p.len(), #np_l);
+            debug_assert_eq!(dy.len(), #dim_l);
+            debug_assert_eq!(values.len(), #nnz_l);
+            #reslice
+            let dy = &mut dy[..#dim_l];
+            let values = &mut values[..#nnz_l];
+            #statements
+        }
+        #x4
+    }
+}
+
+/// Whether every operation of the program acts lane by lane on
+/// `costate_runtime::lanes::F64x4` (the dual-number emission of `min`,
+/// `max`, `sign`, `atan2` and variable powers compares or branches on one
+/// value, which four lanes do not have).
+fn lane_wise(g: &crate::Graph, outputs: &[ExprId]) -> bool {
+    g.reachable(outputs).into_iter().all(|e| match g.node(e) {
+        Node::Call(Func::Sign, _) => false,
+        Node::Bin(Op2::Min | Op2::Max | Op2::Atan2, _, _) => false,
+        Node::Bin(Op2::Powf, _, b) => g.as_const(b).is_some(),
+        _ => true,
+    })
+}
+
+/// `fn rhs_and_jacobian_sparse_x4`: the same program over four lanes, or
+/// nothing (the trait's per-lane default) when an operation is not lane-wise.
+fn emit_x4(
+    d: &Derived,
+    outputs: &[ExprId],
+    used: &[Sym],
+    dim: usize,
+    np: usize,
+    nnz: usize,
+) -> TokenStream {
+    let l = &d.lowered;
+    let g = &l.g;
+    if !lane_wise(g, outputs) {
+        return TokenStream::new();
+    }
+    let prog = Program::new(g, outputs);
+    let lanes = quote!(::costate_runtime::lanes::F64x4);
+    let read = |s: Sym| -> TokenStream {
+        if let Some(i) = l.y.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(y[#i])
+        } else if let Some(i) = l.p.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(#lanes::splat(p[#i]))
+        } else if s == l.t {
+            quote!(#lanes::splat(t))
+        } else {
+            quote!(#lanes::splat(f64::NAN))
+        }
+    };
+    let write = |i: usize| {
+        if i < dim {
+            let i = lit(i);
+            quote!(dy[#i])
+        } else {
+            let k = lit(i - dim);
+            quote!(values[#k])
+        }
+    };
+    let statements = prog.emit_dual(&read, &write, &lanes);
+    let mut reslice = TokenStream::new();
+    for (slice, syms) in [(quote!(y), &l.y), (quote!(p), &l.p)] {
+        if used.iter().any(|s| syms.contains(s)) {
+            let n = lit(syms.len());
+            reslice.extend(quote!(let #slice = &#slice[..#n];));
+        }
+    }
+    let t_arg = if used.contains(&l.t) {
+        quote!(t: f64)
+    } else {
+        quote!(_t: f64)
+    };
+    let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
+    quote! {
+        #[inline]
+        fn rhs_and_jacobian_sparse_x4(&self, #t_arg, y: &[#lanes], p: &[f64], dy: &mut [#lanes], values: &mut [#lanes]) {
             debug_assert_eq!(y.len(), #dim_l);
             debug_assert_eq!(p.len(), #np_l);
             debug_assert_eq!(dy.len(), #dim_l);
