@@ -543,6 +543,21 @@ fn main() {
                 m.rhs_and_jacobian_sparse(0.0, black_box(&y), params, &mut dy, &mut values);
                 values[nnz - 1]
             });
+            // Four points per call (lanes), time per point.
+            use costate_runtime::lanes::F64x4;
+            let mut y4: Vec<F64x4> = point
+                .iter()
+                .map(|&v| F64x4([v, v * (1.0 + 1e-3), v * (1.0 - 1e-3), v * (1.0 + 2e-3)]))
+                .collect();
+            let mut dy4 = vec![F64x4::default(); dim];
+            let mut values4 = vec![F64x4::default(); nnz];
+            let (x4_med, x4_min) = time(budget, || {
+                y4[0].0[0] += flip;
+                flip = -flip;
+                m.rhs_and_jacobian_sparse_x4(0.0, black_box(&y4), params, &mut dy4, &mut values4);
+                values4[nnz - 1].0[3]
+            });
+            let (x4_med, x4_min) = (Secs(x4_med.0 / 4.0), Secs(x4_min.0 / 4.0));
             let r = |d: Secs| d.as_secs_f64() / rhs_med.as_secs_f64();
             println!(
                 "| {name} | rhs | {:.1} ({:.1}) | 1.00 |",
@@ -561,6 +576,12 @@ fn main() {
                 sp_med.as_secs_f64() * 1e9,
                 sp_min.as_secs_f64() * 1e9,
                 r(sp_med)
+            );
+            println!(
+                "| {name} | rhs + sparse Jacobian, 4 points per call (lanes), per point | {:.1} ({:.1}) | {:.2} |",
+                x4_med.as_secs_f64() * 1e9,
+                x4_min.as_secs_f64() * 1e9,
+                r(x4_med)
             );
         }
     }

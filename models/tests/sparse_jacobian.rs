@@ -51,6 +51,30 @@ fn sparse_entries_are_the_dense_nonzeros_for_every_model() {
             let mut values = vec![f64::NAN; pattern.len()];
             m.rhs_and_jacobian_sparse(0.4, &y, &p, &mut dy, &mut values);
             assert_eq!(dy, dy_ref, "{}: rhs", m.name());
+            // Four lanes: point `l` is `y` scaled by `1 + l/100`; each lane
+            // equals the scalar evaluation at its point.
+            use costate_runtime::lanes::F64x4;
+            let y4: Vec<F64x4> = y
+                .iter()
+                .map(|&v| F64x4(std::array::from_fn(|l| v * (1.0 + l as f64 / 100.0))))
+                .collect();
+            let mut dy4 = vec![F64x4::splat(f64::NAN); n];
+            let mut v4 = vec![F64x4::splat(f64::NAN); pattern.len()];
+            m.rhs_and_jacobian_sparse_x4(0.4, &y4, &p, &mut dy4, &mut v4);
+            for l in 0..4 {
+                let yl: Vec<f64> = y4.iter().map(|v| v.0[l]).collect();
+                let (mut dyl, mut vl) = (vec![0.0; n], vec![0.0; pattern.len()]);
+                m.rhs_and_jacobian_sparse(0.4, &yl, &p, &mut dyl, &mut vl);
+                for (a, b) in dy4.iter().zip(&dyl).chain(v4.iter().zip(&vl)) {
+                    let scale = b.abs().max(1.0);
+                    assert!(
+                        (a.0[l] - b).abs() <= 1e-13 * scale || !b.is_finite(),
+                        "{}: lane {l}: {} vs scalar {b}",
+                        m.name(),
+                        a.0[l]
+                    );
+                }
+            }
             let mut dense = vec![0.0; n * n];
             for (&(i, j), v) in pattern.iter().zip(&values) {
                 dense[i as usize * n + j as usize] = *v;
