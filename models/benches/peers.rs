@@ -333,8 +333,16 @@ fn main() {
             1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15,
             1e-15, 5e-16, 2e-16,
         ];
+        let beta: f64 = std::env::var("COSTATE_PEERS_BETA")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.0);
+        if beta != 0.0 {
+            println!("(step-size controller with beta = {beta})\n");
+        }
         for tol in tols {
-            let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+            let mut prop =
+                Propagator::new(model, &PARAMS, Options::new(tol, tol).with_beta(beta)).unwrap();
             let mut y = yref;
             match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
                 Ok(out) => {
@@ -590,93 +598,79 @@ fn main() {
         let n = 1000;
         let lams = ensemble_costates(n);
         println!(
-        "\n## 4. ensemble of {n} max-radius trajectories (costates x (1 + U(-0.05, 0.05))), load {}\n",
-        uptime()
-    );
-        println!("| what | rtol = atol | threads | trajectories/s median (min time) | / 1 thread | err central | max diff vs sequential |");
+            "\n## 4. ensemble of {n} max-radius trajectories (costates x (1 + U(-0.05, 0.05))), load {}\n",
+            uptime()
+        );
+        println!("| what | rtol = atol | threads | trajectories/s median (min time for all) | / 1 thread | err central x(tf) | max diff vs sequential |");
         println!("|---|---|---|---|---|---|---|");
         let threads_avail = std::thread::available_parallelism().map_or(1, |n| n.get());
-        for tol in [1e-12, 1e-8] {
+        let mut states0 = Vec::with_capacity(n * 10);
+        for lam in &lams {
+            states0.extend_from_slice(&y0(lam));
+        }
+        let include = |tol: f64| SensitivityControl::Include {
+            rtol: tol,
+            atol: tol,
+        };
+        // (label, tolerance, STM control or None for the 10 equations alone)
+        let cases: [(&str, f64, Option<SensitivityControl>); 7] = [
+            ("state+costate (10)", 1e-13, None),
+            ("state+costate (10)", 1e-12, None),
+            ("state+costate (10)", 1e-10, None),
+            (
+                "+ full STM (110), default control",
+                1e-12,
+                Some(SensitivityControl::default()),
+            ),
+            ("+ full STM (110), included", 5e-14, Some(include(5e-14))),
+            (
+                "+ full STM (110), default control",
+                1e-8,
+                Some(SensitivityControl::default()),
+            ),
+            ("+ full STM (110), included", 1e-10, Some(include(1e-10))),
+        ];
+        for (label, tol, control) in cases {
             let options = Options::new(tol, tol);
-            let mut states0 = Vec::with_capacity(n * 10);
-            for lam in &lams {
-                states0.extend_from_slice(&y0(lam));
-            }
-            // Central trajectory's error (same code path, one item).
-            let mut central = yref;
-            let mut out1: Vec<Result<Outcome, IntegrationError>> =
-                vec![Err(IntegrationError::InvalidOption)];
-            Ensemble::new(1)
-                .propagate(model, &PARAMS, &options, 0.0, TF, &mut central, &mut out1)
-                .unwrap();
-            let mut seq = states0.clone();
             let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..n)
                 .map(|_| Err(IntegrationError::InvalidOption))
                 .collect();
-            Ensemble::new(1)
-                .propagate(model, &PARAMS, &options, 0.0, TF, &mut seq, &mut outs)
-                .unwrap();
+            let mut stms = vec![0.0; n * 100];
+            let mut go =
+                |ens: Ensemble,
+                 states: &mut [f64],
+                 outs: &mut [Result<Outcome, IntegrationError>]| match control {
+                    None => ens
+                        .propagate(model, &PARAMS, &options, 0.0, TF, states, outs)
+                        .unwrap(),
+                    Some(c) => ens
+                        .propagate_stm(
+                            model, &PARAMS, &options, c, 0.0, TF, states, &mut stms, outs,
+                        )
+                        .unwrap(),
+                };
+            // The central trajectory (same code path) and the sequential results.
+            let mut central = yref;
+            go(Ensemble::new(1), &mut central, &mut outs[..1]);
+            let mut seq = states0.clone();
+            go(Ensemble::new(1), &mut seq, &mut outs);
             assert!(outs.iter().all(|o| o.is_ok()));
             let mut base = None;
             for threads in [1, threads_avail] {
-                let ens = Ensemble::new(threads);
                 let mut states = states0.clone();
                 let (med, min) = time(budget.max(Duration::from_millis(300)), || {
                     states.copy_from_slice(&states0);
-                    ens.propagate(model, &PARAMS, &options, 0.0, TF, &mut states, &mut outs)
-                        .unwrap();
+                    go(Ensemble::new(threads), &mut states, &mut outs);
                 });
                 let b = *base.get_or_insert(med);
                 println!(
-                "| state+costate (10) | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | {:.1e} | {:.1e} |",
-                n as f64 / med.as_secs_f64(),
-                fmt(min),
-                b.as_secs_f64() / med.as_secs_f64(),
-                err_ref(&central),
-                max_diff(&states, &seq)
-            );
-            }
-            for (label, control) in [
-                (
-                    "+ full STM (110), state only",
-                    SensitivityControl::StateOnly,
-                ),
-                (
-                    "+ full STM (110), included",
-                    SensitivityControl::Include {
-                        rtol: tol,
-                        atol: tol,
-                    },
-                ),
-            ] {
-                let mut stms = vec![0.0; n * 100];
-                let mut base = None;
-                for threads in [1, threads_avail] {
-                    let ens = Ensemble::new(threads);
-                    let mut states = states0.clone();
-                    let (med, min) = time(budget.max(Duration::from_millis(300)), || {
-                        states.copy_from_slice(&states0);
-                        ens.propagate_stm(
-                            model,
-                            &PARAMS,
-                            &options,
-                            control,
-                            0.0,
-                            TF,
-                            &mut states,
-                            &mut stms,
-                            &mut outs,
-                        )
-                        .unwrap();
-                    });
-                    let b = *base.get_or_insert(med);
-                    println!(
-                        "| {label} | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | - | - |",
-                        n as f64 / med.as_secs_f64(),
-                        fmt(min),
-                        b.as_secs_f64() / med.as_secs_f64(),
-                    );
-                }
+                    "| {label} | {tol:.0e} | {threads} | {:.0} ({}) | {:.2} | {:.1e} | {:.1e} |",
+                    n as f64 / med.as_secs_f64(),
+                    fmt(min),
+                    b.as_secs_f64() / med.as_secs_f64(),
+                    err_ref(&central),
+                    max_diff(&states, &seq)
+                );
             }
         }
     }

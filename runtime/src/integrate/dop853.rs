@@ -216,9 +216,12 @@ impl Dop853 {
             }
         } * dir;
 
-        // Hairer's controller with his DOP853 default beta = 0: no PI term,
-        // so the factor depends on the current error only.
+        // Hairer's controller; with his DOP853 default beta = 0 there is no
+        // PI term and the factor depends on the current error only. With
+        // beta > 0 (Options::beta) the previous accepted error damps it.
         let safety = self.options.safety;
+        let beta = self.options.beta;
+        let mut fac_old = 1e-4_f64;
         let (fac_min, fac_max) = (
             1.0 / self.options.grow_limit,
             1.0 / self.options.shrink_limit,
@@ -259,8 +262,17 @@ impl Dop853 {
                 continue;
             }
             // err^(1/8) by three square roots (cheaper than powf).
-            let fac11 = err.sqrt().sqrt().sqrt();
-            let fac = (fac11 / safety).clamp(fac_min, fac_max);
+            let fac11 = if beta == 0.0 {
+                err.sqrt().sqrt().sqrt()
+            } else {
+                err.powf(0.125 - 0.2 * beta)
+            };
+            let fac = if beta == 0.0 {
+                fac11 / safety
+            } else {
+                fac11 / fac_old.powf(beta) / safety
+            }
+            .clamp(fac_min, fac_max);
             let mut h_new = h / fac;
             if err > 1.0 {
                 stats.rejected += 1;
@@ -283,6 +295,7 @@ impl Dop853 {
             }
             stats.accepted += 1;
             stats.last_step = h.abs();
+            fac_old = err.max(1e-4);
             // The interpolant costs three evaluations: build it only for an
             // observer that wants it or a step in which an event function
             // changed sign.

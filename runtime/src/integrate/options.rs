@@ -82,6 +82,12 @@ pub struct Options {
     pub shrink_limit: f64,
     /// The step may grow by at most this factor per step (> 1).
     pub grow_limit: f64,
+    /// Hairer's PI (Lund) stabilization exponent `beta` of the step-size
+    /// controller, in `[0, 0.1]`: the new step is scaled by
+    /// `err^-(1/8 - beta/5) * err_old^beta`. `0` (Hairer's DOP853 default)
+    /// uses the current error only; he suggests `0.04` where the controller
+    /// oscillates (a step rejected after every accepted one).
+    pub beta: f64,
 }
 
 impl Options {
@@ -100,6 +106,7 @@ impl Options {
             safety: 0.9,
             shrink_limit: 0.333,
             grow_limit: 6.0,
+            beta: 0.0,
         }
     }
 
@@ -134,6 +141,12 @@ impl Options {
         self
     }
 
+    /// Sets the PI stabilization exponent of the step-size controller.
+    pub fn with_beta(mut self, beta: f64) -> Self {
+        self.beta = beta;
+        self
+    }
+
     /// Restricts error control to components `0..n`.
     pub fn with_controlled(mut self, n: usize) -> Self {
         self.controlled = Some(n);
@@ -162,6 +175,7 @@ impl Options {
             || !(self.safety > 0.0 && self.safety < 1.0)
             || !(self.shrink_limit > 0.0 && self.shrink_limit < 1.0)
             || !(self.grow_limit > 1.0 && self.grow_limit.is_finite())
+            || !(0.0..=0.1).contains(&self.beta)
         {
             return Err(IntegrationError::InvalidOption);
         }
