@@ -140,6 +140,7 @@ fn residual(x: &[f64], res: &mut [f64; 5], jac: &mut [[f64; 10]; 5]) {
 }
 
 /// Solves the 5 x 5 system `a x = b` by Gaussian elimination with partial pivoting.
+#[allow(clippy::needless_range_loop)] // rows r and c of `a` share the column index
 fn solve5(mut a: [[f64; 5]; 5], mut b: [f64; 5]) -> [f64; 5] {
     for c in 0..5 {
         let p = (c..5)
