@@ -646,7 +646,15 @@ fn main() {
                         .unwrap(),
                     Some(c) => ens
                         .propagate_stm(
-                            model, &PARAMS, &options, c, 0.0, TF, states, &mut stms, outs,
+                            model,
+                            &PARAMS,
+                            &options,
+                            c,
+                            0.0,
+                            TF,
+                            states,
+                            &mut stms[..outs.len() * 100],
+                            outs,
                         )
                         .unwrap(),
                 };
