@@ -114,7 +114,7 @@ fn lane_wise(g: &crate::Graph, outputs: &[ExprId]) -> bool {
 }
 
 /// `fn rhs_and_jacobian_sparse_x4`: the same program over four lanes, or
-/// nothing (the trait's per-lane default) when an operation is not lane-wise.
+/// four scalar calls through stack buffers when an operation is not lane-wise.
 fn emit_x4(
     d: &Derived,
     outputs: &[ExprId],
@@ -125,11 +125,34 @@ fn emit_x4(
 ) -> TokenStream {
     let l = &d.lowered;
     let g = &l.g;
+    let lanes = quote!(::costate_runtime::lanes::F64x4);
+    let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
     if !lane_wise(g, outputs) {
-        return TokenStream::new();
+        // Four scalar calls through stack buffers of the known sizes (the
+        // trait's default would allocate them).
+        return quote! {
+            #[inline]
+            fn rhs_and_jacobian_sparse_x4(&self, t: f64, y: &[#lanes], p: &[f64], dy: &mut [#lanes], values: &mut [#lanes]) {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(dy.len(), #dim_l);
+                debug_assert_eq!(values.len(), #nnz_l);
+                let (mut yl, mut dyl, mut vl) = ([0.0_f64; #dim_l], [0.0_f64; #dim_l], [0.0_f64; #nnz_l]);
+                for lane in 0..4 {
+                    for (a, b) in yl.iter_mut().zip(y) {
+                        *a = b.0[lane];
+                    }
+                    ::costate_runtime::Model::rhs_and_jacobian_sparse(self, t, &yl, p, &mut dyl, &mut vl);
+                    for (a, b) in dy.iter_mut().zip(&dyl) {
+                        a.0[lane] = *b;
+                    }
+                    for (a, b) in values.iter_mut().zip(&vl) {
+                        a.0[lane] = *b;
+                    }
+                }
+            }
+        };
     }
     let prog = Program::new(g, outputs);
-    let lanes = quote!(::costate_runtime::lanes::F64x4);
     let read = |s: Sym| -> TokenStream {
         if let Some(i) = l.y.iter().position(|&x| x == s) {
             let i = lit(i);
@@ -165,7 +188,6 @@ fn emit_x4(
     } else {
         quote!(_t: f64)
     };
-    let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
     quote! {
         #[inline]
         fn rhs_and_jacobian_sparse_x4(&self, #t_arg, y: &[#lanes], p: &[f64], dy: &mut [#lanes], values: &mut [#lanes]) {
