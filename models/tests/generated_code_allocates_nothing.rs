@@ -2,6 +2,7 @@
 //! (DESIGN.md, "Hot loops allocate nothing"): a counting allocator sees zero
 //! allocations on this thread while they run.
 
+use costate_runtime::lanes::F64x4;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -50,12 +51,18 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         let mut pgrad = vec![0.0; np];
         let s: Vec<f64> = (0..n * 4).map(|i| 0.1 * i as f64 - 1.0).collect();
         let mut ds = vec![0.0; n * 4];
+        let mut values = vec![0.0; m.jacobian_nnz()];
+        let y4: Vec<F64x4> = y.iter().map(|&v| F64x4::splat(v)).collect();
+        let mut dy4 = vec![F64x4::default(); n];
+        let mut values4 = vec![F64x4::default(); m.jacobian_nnz()];
         let before = allocations();
         m.rhs(0.3, &y, &p, &mut dy);
         m.jacobian(0.3, &y, &p, &mut jac);
         m.rhs_and_jacobian(0.3, &y, &p, &mut dy, &mut jac);
         m.param_jacobian(0.3, &y, &p, &mut pjac);
         m.jacobian_times(0.3, &y, &p, &s, 4, &mut dy, &mut ds, &mut jac);
+        m.rhs_and_jacobian_sparse(0.3, &y, &p, &mut dy, &mut values);
+        m.rhs_and_jacobian_sparse_x4(0.3, &y4, &p, &mut dy4, &mut values4);
         let h = m.hamiltonian(0.3, &y, &p);
         m.control_values(0.3, &y, &p, &mut u);
         let mut sum = h;
@@ -69,7 +76,12 @@ fn rhs_jacobian_functions_of_every_model_allocate_nothing() {
         assert_eq!(after - before, 0, "model `{}` allocated", m.name());
         // The calls did something (and cannot be optimized away).
         assert!(
-            dy.iter().chain(&jac).chain(&ds).any(|v| *v != 0.0),
+            dy.iter()
+                .chain(&jac)
+                .chain(&ds)
+                .chain(&values)
+                .any(|v| *v != 0.0)
+                && values4.iter().any(|v| v.0 != [0.0; 4]),
             "model `{}`",
             m.name()
         );

@@ -182,9 +182,10 @@ pub trait Model: Send + Sync {
     /// Generated models evaluate the four points in one straight-line
     /// program over the lanes (vector arithmetic) when the model uses only
     /// operations that act lane by lane (no `min`, `max`, `sign`, `atan2`, or
-    /// powers with a variable exponent); the default, and those models, make
-    /// four scalar calls (the default allocates its scratch per call: a
-    /// fallback for hand-written models, not a hot path).
+    /// powers with a variable exponent), and make four scalar calls through
+    /// stack buffers otherwise. The default makes four scalar calls and
+    /// allocates its scratch per call (a fallback for hand-written models,
+    /// not a hot path).
     fn rhs_and_jacobian_sparse_x4(
         &self,
         t: f64,
