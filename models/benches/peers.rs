@@ -12,9 +12,11 @@
 //! long double). The STM error is the largest entry of |Phi - Phi_ref| with
 //! Phi_ref propagated here at the tightest setting (stated in the output).
 //!
-//! Times: median and minimum over batches of repeated calls (each batch about
-//! 10 ms); ratios are against baselines measured in this same process. The
-//! machine is shared, so absolute times are noisy; `uptime` is printed.
+//! Times: median and minimum of single calls for calls of 20 us or more (as
+//! the peer scripts time theirs), otherwise over batches of repeated calls
+//! (each batch about 10 ms); ratios are against baselines measured in this
+//! same process. The machine is shared, so absolute times are noisy;
+//! `uptime` is printed.
 //!
 //! Environment: `COSTATE_PEERS_QUICK=1` runs the short configuration (fewer
 //! batches); `COSTATE_PEERS_ONLY=1a,1b,1c,2,4` runs only those sections;
@@ -73,10 +75,19 @@ fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Secs, Secs) {
     let start = Instant::now();
     black_box(f());
     let once = start.elapsed().max(Duration::from_nanos(20));
-    let reps = (Duration::from_millis(10).as_nanos() / once.as_nanos()).max(1) as u32;
+    // Calls of 20 us or more are timed one by one, as the peer scripts time
+    // theirs (a single short call is rarely preempted on a loaded machine,
+    // a 10 ms batch nearly always is); shorter ones in batches of ~10 ms.
+    let single = once >= Duration::from_micros(20);
+    let reps = if single {
+        1
+    } else {
+        (Duration::from_millis(10).as_nanos() / once.as_nanos()).max(1) as u32
+    };
+    let cap = if single { 2001 } else { 101 };
     let mut samples = Vec::new();
     let begin = Instant::now();
-    while samples.len() < 7 || (begin.elapsed() < budget && samples.len() < 101) {
+    while samples.len() < 7 || (begin.elapsed() < budget && samples.len() < cap) {
         let t = Instant::now();
         for _ in 0..reps {
             black_box(f());
