@@ -1,7 +1,7 @@
 //! The adaptive DOP853 integrator (Dormand-Prince 8(5,3), Hairer's controller).
 
 use super::events::brent;
-use super::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_DENSE};
+use super::tableau::{A, B, BHH, C, D, E5, STAGES, STAGES_DENSE};
 use super::{
     DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView, Tol,
 };
@@ -69,6 +69,9 @@ pub struct Dop853 {
     /// Scratch of the error norm: the 5th- and 3rd-order estimators.
     err5: Vec<f64>,
     err3: Vec<f64>,
+    /// `sum b_j k_j` of the last trial step (the 3rd-order estimator is
+    /// this minus `sum bhh_j k_j`, as in dop853.f).
+    bsum: Vec<f64>,
     y_tmp: Vec<f64>,
     y_event: Vec<f64>,
     dense: DenseOutput,
@@ -116,6 +119,7 @@ impl Dop853 {
             comp_new: Vec::new(),
             err5: Vec::new(),
             err3: Vec::new(),
+            bsum: Vec::new(),
             y_tmp: Vec::new(),
             y_event: Vec::new(),
             dense: DenseOutput::new(),
@@ -135,6 +139,7 @@ impl Dop853 {
         self.comp_new.resize(n, 0.0);
         self.err5.resize(n, 0.0);
         self.err3.resize(n, 0.0);
+        self.bsum.resize(n, 0.0);
         self.y_tmp.resize(n, 0.0);
         self.y_event.resize(n, 0.0);
         self.dense.resize(n);
@@ -446,12 +451,14 @@ impl Dop853 {
                 *o += b * kj;
             }
         }
-        for ((o, c), (yi, ci)) in self
+        for (((o, c), (yi, ci)), bs) in self
             .y_new
             .iter_mut()
             .zip(self.comp_new.iter_mut())
             .zip(y.iter().zip(&self.comp))
+            .zip(self.bsum.iter_mut())
         {
+            *bs = *o;
             let inc = h * *o + ci;
             *o = yi + inc;
             *c = inc - (*o - yi);
@@ -480,15 +487,20 @@ impl Dop853 {
         let n = self.n;
         let (lo, hi) = (range.start, range.end);
         let (e5, e3) = (&mut self.err5[lo..hi], &mut self.err3[lo..hi]);
-        for (buf, row) in [(&mut *e5, E5), (&mut *e3, E3)] {
-            let (&(j0, c0), rest) = row.split_first().expect("nonempty estimator");
-            for (o, kj) in buf.iter_mut().zip(&self.k[j0 * n + lo..j0 * n + hi]) {
-                *o = c0 * kj;
+        let (&(j0, c0), rest) = E5.split_first().expect("nonempty estimator");
+        for (o, kj) in e5.iter_mut().zip(&self.k[j0 * n + lo..j0 * n + hi]) {
+            *o = c0 * kj;
+        }
+        for &(j, c) in rest {
+            for (o, kj) in e5.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
+                *o += c * kj;
             }
-            for &(j, c) in rest {
-                for (o, kj) in buf.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
-                    *o += c * kj;
-                }
+        }
+        // E3 = B - BHH: the B sum of the trial step minus three stages.
+        e3.copy_from_slice(&self.bsum[lo..hi]);
+        for &(j, c) in BHH {
+            for (o, kj) in e3.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
+                *o -= c * kj;
             }
         }
         let (y, y_new) = (&y[lo..hi], &self.y_new[lo..hi]);

@@ -182,6 +182,14 @@ pub const E3: &[(usize, f64)] = &[
     ),
 ];
 
+/// The embedded 3rd-order weights (`BHH1`, `BHH2`, `BHH3` of dop853.f at
+/// stages 0, 8 and 11): `E3 = B - BHH`.
+pub const BHH: &[(usize, f64)] = &[
+    (0, 0.244094488188976377952755905512),
+    (8, 0.733846688281611857341361741547),
+    (11, 0.220588235294117647058823529412e-1),
+];
+
 /// The 5th-order error estimator (`ER1 ... ER12` of dop853.f).
 pub const E5: &[(usize, f64)] = &[
     (0, 0.1312004499419488073250102996e-1),
@@ -358,6 +366,14 @@ mod tests {
         };
         let e5 = dense(E5);
         let e3 = dense(E3);
+        // The integrator forms E3 as B minus BHH.
+        let (b, bhh) = (dense(B), dense(BHH));
+        for j in 0..STAGES_DENSE {
+            assert!(
+                (e3[j] - (b[j] - bhh[j])).abs() < 1e-15,
+                "E3 = B - BHH at {j}"
+            );
+        }
         let mut cq = [1.0; STAGES_DENSE];
         // The 5th-order estimator integrates c^0..c^4 exactly (weights sum
         // difference vanishes), the 3rd-order one c^0..c^2.
