@@ -84,8 +84,8 @@
 //!   every model evaluation; [`NoInputs`] for none, or any `FnMut(t, &mut p)`.
 //! * By default the sensitivities are error-controlled with 100 times the
 //!   state's tolerances ([`SensitivityControl::Scaled`]; on the max-radius
-//!   transfer at 1e-12 that costs 1.1-1.2x an uncontrolled propagation and
-//!   makes the STM about 10x more accurate, see BENCHMARKS.md).
+//!   transfer at 1e-12 that costs 1.3x an uncontrolled propagation and
+//!   makes the STM 6x more accurate, see BENCHMARKS.md).
 //!   [`SensitivityControl::StateOnly`] lets `S` ride on the steps `y`
 //!   chooses: it is then the exact derivative of the Runge-Kutta map with
 //!   that step sequence held fixed ("internal differentiation"), accurate to

@@ -28,10 +28,10 @@ pub enum SensitivityControl {
 
 impl Default for SensitivityControl {
     /// `Scaled { factor: 100.0 }`, the propagator's default: on the
-    /// max-radius transfer at rtol = atol = 1e-12 it costs about 1.1-1.2x a
-    /// propagation whose sensitivities are not controlled, and its state
-    /// transition matrix is about 10x more accurate than theirs (see
-    /// BENCHMARKS.md, "Side by side with the peers").
+    /// max-radius transfer at rtol = atol = 1e-12 it takes 1.11x the steps of
+    /// a propagation whose sensitivities are not controlled and 1.3x its
+    /// time, and its state transition matrix is 6x more accurate (9.9e-11
+    /// against 6.3e-10; see BENCHMARKS.md, "Side by side with the peers").
     fn default() -> Self {
         SensitivityControl::Scaled { factor: 100.0 }
     }
