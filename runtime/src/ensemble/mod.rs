@@ -31,6 +31,14 @@
 //! });
 //! assert_eq!(items[999], 999.0 * 999.0);
 //! ```
+//!
+//! A sweep over a parameter, or a multi-start solve, is the same pattern:
+//! `items` holds one input and one output slot per problem (a parameter
+//! value and its result, a guess and its outcome), `make_workspace` builds
+//! what one thread reuses (a [`Propagator`] with the model's parameters, a
+//! shooting system), and `work` sets the item's input on the workspace and
+//! writes its result into the item. Nothing in the workspace is shared, so
+//! the closure needs no locking; the model itself is borrowed by all threads.
 
 use std::sync::Mutex;
 
