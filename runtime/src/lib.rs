@@ -8,7 +8,9 @@
 
 pub mod baseline;
 pub mod check;
+pub mod ensemble;
 pub mod integrate;
+pub mod lanes;
 pub mod model;
 pub mod newton;
 pub mod shooting;

@@ -146,6 +146,69 @@ pub trait Model: Send + Sync {
         self.rhs(t, y, p, dy);
         self.jacobian(t, y, p, jac);
     }
+    /// The structurally nonzero entries of the Jacobian, as `(row, column)`
+    /// pairs in the order [`Model::rhs_and_jacobian_sparse`] writes their
+    /// values (generated models: row by row, every entry that is not the
+    /// literal zero). `None` (the default): dense, all `dim * dim` entries
+    /// row-major.
+    fn jacobian_pattern(&self) -> Option<&'static [(u32, u32)]> {
+        None
+    }
+    /// Number of values [`Model::rhs_and_jacobian_sparse`] writes.
+    fn jacobian_nnz(&self) -> usize {
+        self.jacobian_pattern()
+            .map_or(self.dim() * self.dim(), |p| p.len())
+    }
+    /// Right-hand side and the Jacobian's structurally nonzero entries in
+    /// one call: `values[k]` is `J[pattern[k].0][pattern[k].1]`
+    /// ([`Model::jacobian_pattern`]), `jacobian_nnz` scalars. Generated
+    /// models compute both in one straight-line program and write nothing
+    /// else (no zero fill); the default is [`Model::rhs_and_jacobian`]
+    /// (dense, row-major).
+    fn rhs_and_jacobian_sparse(
+        &self,
+        t: f64,
+        y: &[f64],
+        p: &[f64],
+        dy: &mut [f64],
+        values: &mut [f64],
+    ) {
+        self.rhs_and_jacobian(t, y, p, dy, values);
+    }
+    /// [`Model::rhs_and_jacobian_sparse`] at four points at once, one per
+    /// lane of [`F64x4`](crate::lanes::F64x4): `y[i].0[l]` is `y_i` of point
+    /// `l` (`dim` entries), `dy` likewise, `values[k].0[l]` entry `k` of the
+    /// pattern at point `l` (`jacobian_nnz` entries); `t` and `p` are shared.
+    /// Generated models evaluate the four points in one straight-line
+    /// program over the lanes (vector arithmetic) when the model uses only
+    /// operations that act lane by lane (no `min`, `max`, `sign`, `atan2`, or
+    /// powers with a variable exponent), and make four scalar calls through
+    /// stack buffers otherwise. The default makes four scalar calls and
+    /// allocates its scratch per call (a fallback for hand-written models,
+    /// not a hot path).
+    fn rhs_and_jacobian_sparse_x4(
+        &self,
+        t: f64,
+        y: &[crate::lanes::F64x4],
+        p: &[f64],
+        dy: &mut [crate::lanes::F64x4],
+        values: &mut [crate::lanes::F64x4],
+    ) {
+        let (dim, nnz) = (self.dim(), self.jacobian_nnz());
+        let (mut yl, mut dyl, mut vl) = (vec![0.0; dim], vec![0.0; dim], vec![0.0; nnz]);
+        for lane in 0..4 {
+            for (a, b) in yl.iter_mut().zip(y) {
+                *a = b.0[lane];
+            }
+            self.rhs_and_jacobian_sparse(t, &yl, p, &mut dyl, &mut vl);
+            for (a, b) in dy.iter_mut().zip(&dyl) {
+                a.0[lane] = *b;
+            }
+            for (a, b) in values.iter_mut().zip(&vl) {
+                a.0[lane] = *b;
+            }
+        }
+    }
     /// Jacobian `d rhs / d p`, row-major, `dim * n_params` (for parameter unknowns).
     fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
     /// Value of the Hamiltonian with the control law substituted.

@@ -1,8 +1,10 @@
 //! The adaptive DOP853 integrator (Dormand-Prince 8(5,3), Hairer's controller).
 
 use super::events::brent;
-use super::tableau::{A, B, C, D, E3, E5, STAGES, STAGES_DENSE};
-use super::{DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView};
+use super::tableau::{A, B, BHH, C, D, E5, STAGES, STAGES_DENSE};
+use super::{
+    DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView, Tol,
+};
 
 /// Counters of one integration call.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -58,6 +60,18 @@ pub struct Dop853 {
     /// Stage derivatives, `STAGES_DENSE` blocks of `n`.
     k: Vec<f64>,
     y_new: Vec<f64>,
+    /// Compensation (Kahan/Moeller) of the accepted `y`: the low-order part
+    /// of `y + h sum b_j k_j` that rounding to `y` lost, carried into the
+    /// next step's update so that round-off does not accumulate over steps.
+    comp: Vec<f64>,
+    /// The same for `y_new` (becomes `comp` when the step is accepted).
+    comp_new: Vec<f64>,
+    /// Scratch of the error norm: the 5th- and 3rd-order estimators.
+    err5: Vec<f64>,
+    err3: Vec<f64>,
+    /// `sum b_j k_j` of the last trial step (the 3rd-order estimator is
+    /// this minus `sum bhh_j k_j`, as in dop853.f).
+    bsum: Vec<f64>,
     y_tmp: Vec<f64>,
     y_event: Vec<f64>,
     dense: DenseOutput,
@@ -70,8 +84,15 @@ pub struct Dop853 {
 /// (smaller rounding error than accumulating onto `y`).
 #[inline]
 fn combine(out: &mut [f64], y: &[f64], h: f64, row: &[(usize, f64)], k: &[f64], n: usize) {
-    out.fill(0.0);
-    for &(j, a) in row {
+    let out = &mut out[..n];
+    let Some((&(j0, a0), rest)) = row.split_first() else {
+        out.copy_from_slice(&y[..n]);
+        return;
+    };
+    for (o, kj) in out.iter_mut().zip(&k[j0 * n..(j0 + 1) * n]) {
+        *o = a0 * kj;
+    }
+    for &(j, a) in rest {
         for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
             *o += a * kj;
         }
@@ -94,6 +115,11 @@ impl Dop853 {
             n: 0,
             k: Vec::new(),
             y_new: Vec::new(),
+            comp: Vec::new(),
+            comp_new: Vec::new(),
+            err5: Vec::new(),
+            err3: Vec::new(),
+            bsum: Vec::new(),
             y_tmp: Vec::new(),
             y_event: Vec::new(),
             dense: DenseOutput::new(),
@@ -109,6 +135,11 @@ impl Dop853 {
         self.n = n;
         self.k.resize(STAGES_DENSE * n, 0.0);
         self.y_new.resize(n, 0.0);
+        self.comp.resize(n, 0.0);
+        self.comp_new.resize(n, 0.0);
+        self.err5.resize(n, 0.0);
+        self.err3.resize(n, 0.0);
+        self.bsum.resize(n, 0.0);
         self.y_tmp.resize(n, 0.0);
         self.y_event.resize(n, 0.0);
         self.dense.resize(n);
@@ -155,6 +186,7 @@ impl Dop853 {
             return Err(IntegrationError::NonFiniteInput);
         }
         self.reserve(n, events.len());
+        self.comp.fill(0.0);
         let mut stats = Stats::default();
         if t0 == t1 {
             return Ok(Outcome {
@@ -189,9 +221,12 @@ impl Dop853 {
             }
         } * dir;
 
-        // Hairer's controller with his DOP853 default beta = 0: no PI term,
-        // so the factor depends on the current error only.
+        // Hairer's controller; with his DOP853 default beta = 0 there is no
+        // PI term and the factor depends on the current error only. With
+        // beta > 0 (Options::beta) the previous accepted error damps it.
         let safety = self.options.safety;
+        let beta = self.options.beta;
+        let mut fac_old = 1e-4_f64;
         let (fac_min, fac_max) = (
             1.0 / self.options.grow_limit,
             1.0 / self.options.shrink_limit,
@@ -210,7 +245,7 @@ impl Dop853 {
                 // A step driven to zero by a right-hand side whose size
                 // overflows the error norm says "overflow", not "too small".
                 let size = self.k[..y.len()].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                if !(size < 1e150) {
+                if size.is_nan() || size >= 1e150 {
                     return Err(IntegrationError::Overflow { t, size });
                 }
                 return Err(IntegrationError::StepTooSmall { t, h });
@@ -237,8 +272,18 @@ impl Dop853 {
                 }
                 continue;
             }
-            let fac11 = err.powf(0.125);
-            let fac = (fac11 / safety).clamp(fac_min, fac_max);
+            // err^(1/8) by three square roots (cheaper than powf).
+            let fac11 = if beta == 0.0 {
+                err.sqrt().sqrt().sqrt()
+            } else {
+                err.powf(0.125 - 0.2 * beta)
+            };
+            let fac = if beta == 0.0 {
+                fac11 / safety
+            } else {
+                fac11 / fac_old.powf(beta) / safety
+            }
+            .clamp(fac_min, fac_max);
             let mut h_new = h / fac;
             if err > 1.0 {
                 stats.rejected += 1;
@@ -261,6 +306,7 @@ impl Dop853 {
             }
             stats.accepted += 1;
             stats.last_step = h.abs();
+            fac_old = err.max(1e-4);
             // The interpolant costs three evaluations: build it only for an
             // observer that wants it or a step in which an event function
             // changed sign.
@@ -302,6 +348,7 @@ impl Dop853 {
                 observer.on_step(&view)
             };
             y.copy_from_slice(&self.y_new);
+            std::mem::swap(&mut self.comp, &mut self.comp_new);
             self.k.copy_within(12 * n..13 * n, 0);
             self.g_old.copy_from_slice(&self.g_new);
             t = t_new;
@@ -350,6 +397,7 @@ impl Dop853 {
             return Err(IntegrationError::NonFiniteInput);
         }
         self.reserve(n, 0);
+        self.comp.fill(0.0);
         let mut stats = Stats::default();
         let need_dense = observer.wants_dense();
         let h = (t1 - t0) / steps as f64;
@@ -378,6 +426,7 @@ impl Dop853 {
             };
             let flow = observer.on_step(&view);
             y.copy_from_slice(&self.y_new);
+            std::mem::swap(&mut self.comp, &mut self.comp_new);
             self.k.copy_within(12 * n..13 * n, 0);
             stats.accepted += 1;
             stats.last_step = h.abs();
@@ -396,24 +445,93 @@ impl Dop853 {
             combine(&mut self.y_tmp, y, h, A[s], done, n);
             sys.rhs(t + C[s] * h, &self.y_tmp, &mut rest[..n]);
         }
-        combine(&mut self.y_new, y, h, B, &self.k, n);
+        // y_new = y + h sum b_j k_j, compensated: the increment carries the
+        // rounding error of the previous update, and this update's own
+        // rounding error is kept for the next.
+        let (&(j0, b0), rest) = B.split_first().expect("nonempty weights");
+        for (o, kj) in self.y_new.iter_mut().zip(&self.k[j0 * n..(j0 + 1) * n]) {
+            *o = b0 * kj;
+        }
+        for &(j, b) in rest {
+            for (o, kj) in self.y_new.iter_mut().zip(&self.k[j * n..(j + 1) * n]) {
+                *o += b * kj;
+            }
+        }
+        for (((o, c), (yi, ci)), bs) in self
+            .y_new
+            .iter_mut()
+            .zip(self.comp_new.iter_mut())
+            .zip(y.iter().zip(&self.comp))
+            .zip(self.bsum.iter_mut())
+        {
+            *bs = *o;
+            let inc = h * *o + ci;
+            *o = yi + inc;
+            *c = inc - (*o - yi);
+        }
     }
 
-    #[allow(clippy::needless_range_loop)] // y, y_new and the stage blocks share the index
-    /// Hairer's error norm blending the 5th- and 3rd-order estimators.
-    fn error_norm(&self, h: f64, y: &[f64], controlled: usize) -> f64 {
+    /// Hairer's error norm blending the 5th- and 3rd-order estimators (the
+    /// larger of the two blocks' norms with [`Options::norm_split`]).
+    fn error_norm(&mut self, h: f64, y: &[f64], controlled: usize) -> f64 {
+        match self.options.norm_split {
+            Some(k) if k > 0 && k < controlled => {
+                self.block_norm(h, y, 0..k)
+                    .max(self.block_norm(h, y, k..controlled))
+            }
+            _ => self.block_norm(h, y, 0..controlled),
+        }
+    }
+
+    /// The norm over components `range`. The two estimators are formed a
+    /// stage block at a time (contiguous, vectorizable) into scratch.
+    fn block_norm(&mut self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
+        let controlled = range.len();
         if controlled == 0 {
             return 0.0;
         }
         let n = self.n;
-        let (rtol, atol) = (&self.options.rtol, &self.options.atol);
+        let (lo, hi) = (range.start, range.end);
+        let (e5, e3) = (&mut self.err5[lo..hi], &mut self.err3[lo..hi]);
+        let (&(j0, c0), rest) = E5.split_first().expect("nonempty estimator");
+        for (o, kj) in e5.iter_mut().zip(&self.k[j0 * n + lo..j0 * n + hi]) {
+            *o = c0 * kj;
+        }
+        for &(j, c) in rest {
+            for (o, kj) in e5.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
+                *o += c * kj;
+            }
+        }
+        // E3 = B - BHH: the B sum of the trial step minus three stages.
+        e3.copy_from_slice(&self.bsum[lo..hi]);
+        for &(j, c) in BHH {
+            for (o, kj) in e3.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
+                *o -= c * kj;
+            }
+        }
+        let (y, y_new) = (&y[lo..hi], &self.y_new[lo..hi]);
         let (mut err5, mut err3) = (0.0, 0.0);
-        for i in 0..controlled {
-            let sk = atol.at(i) + rtol.at(i) * y[i].abs().max(self.y_new[i].abs());
-            let e5: f64 = E5.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();
-            let e3: f64 = E3.iter().map(|&(j, e)| e * self.k[j * n + i]).sum();
-            err5 += (e5 / sk) * (e5 / sk);
-            err3 += (e3 / sk) * (e3 / sk);
+        match (&self.options.rtol, &self.options.atol) {
+            (Tol::Scalar(rtol), Tol::Scalar(atol)) => {
+                for (((a, b), e5), e3) in y.iter().zip(y_new).zip(e5.iter()).zip(e3.iter()) {
+                    let sk = 1.0 / (atol + rtol * a.abs().max(b.abs()));
+                    err5 += (e5 * sk) * (e5 * sk);
+                    err3 += (e3 * sk) * (e3 * sk);
+                }
+            }
+            (rtol, atol) => {
+                for (i, (((a, b), e5), e3)) in y
+                    .iter()
+                    .zip(y_new)
+                    .zip(e5.iter())
+                    .zip(e3.iter())
+                    .enumerate()
+                {
+                    let sk = 1.0 / (atol.at(lo + i) + rtol.at(lo + i) * a.abs().max(b.abs()));
+                    err5 += (e5 * sk) * (e5 * sk);
+                    err3 += (e3 * sk) * (e3 * sk);
+                }
+            }
         }
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {

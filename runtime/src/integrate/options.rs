@@ -61,6 +61,12 @@ pub struct Options {
     /// The variational propagator uses this to leave the sensitivities out of
     /// the step-size control.
     pub controlled: Option<usize>,
+    /// Splits the controlled components in two blocks, `0..k` and
+    /// `k..controlled`, whose error norms are formed separately; a step is
+    /// accepted when both are at most 1 (`None`: one norm over all). The
+    /// variational propagator uses this so that 100 sensitivity entries do
+    /// not dilute the error of 10 states.
+    pub norm_split: Option<usize>,
     /// Maximum number of attempted steps (accepted plus rejected) per call.
     pub max_steps: usize,
     /// Largest step magnitude (`None`: the whole interval).
@@ -76,6 +82,12 @@ pub struct Options {
     pub shrink_limit: f64,
     /// The step may grow by at most this factor per step (> 1).
     pub grow_limit: f64,
+    /// Hairer's PI (Lund) stabilization exponent `beta` of the step-size
+    /// controller, in `[0, 0.1]`: the new step is scaled by
+    /// `err^-(1/8 - beta/5) * err_old^beta`. `0` (Hairer's DOP853 default)
+    /// uses the current error only; he suggests `0.04` where the controller
+    /// oscillates (a step rejected after every accepted one).
+    pub beta: f64,
 }
 
 impl Options {
@@ -86,6 +98,7 @@ impl Options {
             rtol: Tol::Scalar(rtol),
             atol: Tol::Scalar(atol),
             controlled: None,
+            norm_split: None,
             max_steps: 100_000,
             h_max: None,
             h_min: 0.0,
@@ -93,6 +106,7 @@ impl Options {
             safety: 0.9,
             shrink_limit: 0.333,
             grow_limit: 6.0,
+            beta: 0.0,
         }
     }
 
@@ -127,6 +141,12 @@ impl Options {
         self
     }
 
+    /// Sets the PI stabilization exponent of the step-size controller.
+    pub fn with_beta(mut self, beta: f64) -> Self {
+        self.beta = beta;
+        self
+    }
+
     /// Restricts error control to components `0..n`.
     pub fn with_controlled(mut self, n: usize) -> Self {
         self.controlled = Some(n);
@@ -155,6 +175,7 @@ impl Options {
             || !(self.safety > 0.0 && self.safety < 1.0)
             || !(self.shrink_limit > 0.0 && self.shrink_limit < 1.0)
             || !(self.grow_limit > 1.0 && self.grow_limit.is_finite())
+            || !(0.0..=0.1).contains(&self.beta)
         {
             return Err(IntegrationError::InvalidOption);
         }
