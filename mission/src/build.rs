@@ -103,12 +103,13 @@ impl<'m> Builder<'m> {
             .collect();
         let n_declared = unknowns.len();
         let last = spec.arc.len().saturating_sub(1);
+        let derived = !spec.objective.declared();
         for (i, t) in spec.target.iter().enumerate() {
-            if is_final(spec, t.at.as_ref(), last) {
+            if derived && is_final(spec, t.at.as_ref(), last) {
                 unknowns.push(nu_name(&target_name(spec, i)));
             }
         }
-        if spec.arc.last().is_some_and(|a| a.end.event.is_some()) {
+        if derived && spec.arc.last().is_some_and(|a| a.end.event.is_some()) {
             unknowns.push(nu_name(&format!("{}_event", spec.arc[last].name.get_ref())));
         }
         Builder {
@@ -795,7 +796,9 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         Ok(e) => {
             let costates = layout.y0() + n..layout.p0();
             let unknowns = layout.z0()..layout.t();
-            if s.depends_on_slots(e, costates) || s.depends_on_slots(e, unknowns) {
+            if s.depends_on_slots(e, costates)
+                || (!spec.objective.declared() && s.depends_on_slots(e, unknowns))
+            {
                 b.fail(src.error(
                     t,
                     "objective",
@@ -920,7 +923,17 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         b.fail(MissionError::at(&src.file, src.line(&spec.arc[last].name), "objective", "a free final time with an unknown parameter on the last arc is not supported (the H condition would need dH/dp)"));
     }
     let mut multipliers = None;
-    if let (Some(phi), true) = (phi, psi.len() == k - b.n_declared) {
+    let declared = spec.objective.declared();
+    if let Some(c) = &spec.objective.conditions {
+        if !matches!(c.get_ref().trim(), "declared" | "derived") {
+            b.fail(src.error(
+                c,
+                "objective",
+                "conditions: write `derived` (the default) or `declared`",
+            ));
+        }
+    }
+    if let (Some(phi), true, false) = (phi, psi.len() == k - b.n_declared, declared) {
         let q = psi.len();
         let nu = |i: usize| layout.z0() + b.n_declared + i;
         let order = model.order();
@@ -1002,7 +1015,9 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         }
     }
     let (initial, matching) = initial?;
-    conditions.extend(matching);
+    if !declared {
+        conditions.extend(matching);
+    }
     for (j, used) in b.used.clone().iter().enumerate() {
         if !used {
             let u = &spec.unknown[j];

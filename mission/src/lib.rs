@@ -83,10 +83,7 @@ impl Mission {
         let spec = MissionSpec::from_toml(file, text)?;
         Mission::load(
             spec,
-            Source {
-                file: file.to_string(),
-                text: text.to_string(),
-            },
+            Source::new(file, text),
             registry,
         )
     }
@@ -99,6 +96,28 @@ impl Mission {
         registry: Registry<'_>,
     ) -> Result<Mission, Errors> {
         let mut errors = Errors::default();
+        let mut source = source;
+        for (name, t) in spec.define.iter() {
+            if !valid_name(name) {
+                errors.push(source.error(
+                    t,
+                    &format!("define {}", scope::short(name)),
+                    "a definition's name is a letter followed by letters, digits and `_`",
+                ));
+                continue;
+            }
+            if spec.settings.get(name).is_some() || spec.unknown.iter().any(|u| u.name.get_ref() == name) {
+                errors.push(source.error(
+                    t,
+                    &format!("define {name}"),
+                    "also a setting or an unknown; a definition needs a name of its own",
+                ));
+                continue;
+            }
+            if let Err(e) = source.define(name, t) {
+                errors.push(e);
+            }
+        }
         let name = spec.name.get_ref();
         if name.is_empty()
             || !name

@@ -26,6 +26,58 @@ use crate::MissionError;
 pub struct Source {
     pub file: String,
     pub text: String,
+    /// The mission's `[define]` entries, parsed and expanded in order (see
+    /// [`Source::define`]).
+    pub defines: Vec<(String, Expr)>,
+}
+
+/// `e` with every name that `defines` lists replaced by its expression.
+fn expand(e: Expr, defines: &[(String, Expr)]) -> Expr {
+    if defines.is_empty() {
+        return e;
+    }
+    match e {
+        Expr::Name(n) => match defines.iter().find(|(d, _)| *d == n.text) {
+            Some((_, x)) => x.clone(),
+            None => Expr::Name(n),
+        },
+        Expr::Number { .. } => e,
+        Expr::Neg { arg, loc } => Expr::Neg {
+            arg: Box::new(expand(*arg, defines)),
+            loc,
+        },
+        Expr::Binary {
+            op,
+            lhs,
+            rhs,
+            op_loc,
+        } => Expr::Binary {
+            op,
+            lhs: Box::new(expand(*lhs, defines)),
+            rhs: Box::new(expand(*rhs, defines)),
+            op_loc,
+        },
+        Expr::Call { func, args, loc } => Expr::Call {
+            func,
+            args: args.into_iter().map(|a| expand(a, defines)).collect(),
+            loc,
+        },
+        Expr::Index {
+            base,
+            index,
+            index_loc,
+            loc,
+        } => Expr::Index {
+            base: Box::new(expand(*base, defines)),
+            index,
+            index_loc,
+            loc,
+        },
+        Expr::Vector { items, loc } => Expr::Vector {
+            items: items.into_iter().map(|a| expand(a, defines)).collect(),
+            loc,
+        },
+    }
 }
 
 impl Source {
@@ -43,8 +95,33 @@ impl Source {
         MissionError::at(&self.file, self.line(t), item, message)
     }
 
-    /// Parses an expression; `a = b` is read as `a - (b)`.
+    /// A source without definitions.
+    pub fn new(file: impl Into<String>, text: impl Into<String>) -> Source {
+        Source {
+            file: file.into(),
+            text: text.into(),
+            defines: Vec::new(),
+        }
+    }
+
+    /// Adds the definition `name = t` (which may use the earlier ones).
+    pub fn define(&mut self, name: &str, t: &Text) -> Result<(), MissionError> {
+        let item = format!("define {}", short(name));
+        if t.get_ref().contains('=') {
+            return Err(self.error(t, &item, "a definition is an expression, without `=`"));
+        }
+        let e = self.parse(t, &item)?;
+        self.defines.push((name.to_string(), e));
+        Ok(())
+    }
+
+    /// Parses an expression; `a = b` is read as `a - (b)`. Names that
+    /// [`Source::define`] defined are replaced by their expressions.
     pub fn parse(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
+        self.parse_raw(t, item).map(|e| expand(e, &self.defines))
+    }
+
+    fn parse_raw(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
         let text = t.get_ref();
         let at = |e: costate_codegen::model::parse::TextError| {
             let line = self.line(t);

@@ -35,6 +35,12 @@ pub struct MissionSpec {
     #[serde(default)]
     pub unknown: Vec<UnknownSpec>,
     pub start: StartSpec,
+    /// Named expressions (`ra = "a*(1 + e)"`): a name defined here stands for
+    /// its expression, in parentheses, wherever an expression uses it, and is
+    /// read in that expression's scope (so a definition may use the variables
+    /// of the arc where it is used). A definition may use earlier ones.
+    #[serde(default)]
+    pub define: OrderedMap<Text>,
     /// The arcs, in order.
     pub arc: Vec<ArcSpec>,
     pub objective: ObjectiveSpec,
@@ -174,6 +180,23 @@ pub struct ObjectiveSpec {
     pub maximize: Option<Text>,
     #[serde(default)]
     pub minimize: Option<Text>,
+    /// `"derived"` (the default): the layer derives the transversality, H(tf)
+    /// and matching conditions (see `build`). `"declared"`: the mission's
+    /// targets are the complete set of necessary conditions, derived by hand
+    /// (as papers that eliminate their multipliers analytically do); the layer
+    /// adds none, and the objective (which may then use the unknowns, e.g. a
+    /// payload that enters a junction) is only reported.
+    #[serde(default)]
+    pub conditions: Option<Text>,
+}
+
+impl ObjectiveSpec {
+    /// Whether the targets are the declared, complete set of conditions.
+    pub fn declared(&self) -> bool {
+        self.conditions
+            .as_ref()
+            .is_some_and(|c| c.get_ref().trim() == "declared")
+    }
 }
 
 /// `expr = 0` at the end of the last arc (or of arc `at`).

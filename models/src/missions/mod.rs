@@ -42,6 +42,7 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ("goddard", include_str!("../../missions/goddard.toml")),
     ("turnpike", include_str!("../../missions/turnpike.toml")),
     ("dubins", include_str!("../../missions/dubins.toml")),
+    ("space-tug", include_str!("../../missions/space-tug.toml")),
 ];
 
 /// Names of the missions `costate solve` knows.
@@ -52,6 +53,7 @@ pub const MISSIONS: &[&str] = &[
     "goddard",
     "turnpike",
     "dubins",
+    "space-tug",
 ];
 
 /// A declared mission bound to the registry, with its settings and solve options.
