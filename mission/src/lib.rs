@@ -81,11 +81,7 @@ impl Mission {
     /// Reads a mission file's text (`file` names it in messages) and resolves it.
     pub fn from_toml(file: &str, text: &str, registry: Registry<'_>) -> Result<Mission, Errors> {
         let spec = MissionSpec::from_toml(file, text)?;
-        Mission::load(
-            spec,
-            Source::new(file, text),
-            registry,
-        )
+        Mission::load(spec, Source::new(file, text), registry)
     }
 
     /// Resolves a declaration: models, settings, and a trial build with the
@@ -106,7 +102,9 @@ impl Mission {
                 ));
                 continue;
             }
-            if spec.settings.get(name).is_some() || spec.unknown.iter().any(|u| u.name.get_ref() == name) {
+            if spec.settings.get(name).is_some()
+                || spec.unknown.iter().any(|u| u.name.get_ref() == name)
+            {
                 errors.push(source.error(
                     t,
                     &format!("define {name}"),

@@ -9,6 +9,7 @@
 
 pub mod output;
 pub mod plot;
+pub mod space_tug;
 
 use std::path::{Path, PathBuf};
 

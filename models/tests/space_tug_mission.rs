@@ -1,0 +1,230 @@
+//! The `space-tug` mission: the approximate method of NASA TM X-67886, appendix B,
+//! against table I.
+//!
+//! # The reading of table I
+//!
+//! The transcription in the papers folder prints the TAT column as 3, 6, 6, 6, 3, 0
+//! and only five MF entries (0.87, .87, .90, .90, .90) for six rows, and shows more
+//! payload at TAT = 6 min (row 2, 0.1287) than at 3 (row 1, 0.1227), while the paper
+//! says the loss grows with TAT. The reading that reproduces the printed values has
+//! the TAT of rows 1 and 2 exchanged (row 1: 6 min, row 2: 3 min) and MF = 0.90 for
+//! row 6 (the missing entry repeats the one above); `printed_tat_order_does_not_fit`
+//! shows that the literal order misses rows 1-2 by about 0.006.
+
+use costate_models::missions::{self, space_tug, Mission};
+
+/// One row of table I: (TTT h, TAT min, alpha, MF, C3 km^2/s^2), printed exact and
+/// approximate m_pl/m0 (I = 444 s).
+struct Row {
+    ttt_h: f64,
+    tat_min: f64,
+    alpha: f64,
+    mf: f64,
+    c3: f64,
+    exact: f64,
+    approximate: f64,
+}
+
+/// Table I under the reading above.
+const TABLE_I: [Row; 6] = [
+    Row {
+        ttt_h: 24.0,
+        tat_min: 6.0,
+        alpha: 1.0,
+        mf: 0.87,
+        c3: 15.0,
+        exact: 0.1227,
+        approximate: 0.1227,
+    },
+    Row {
+        ttt_h: 24.0,
+        tat_min: 3.0,
+        alpha: 1.0,
+        mf: 0.87,
+        c3: 15.0,
+        exact: 0.1287,
+        approximate: 0.1287,
+    },
+    Row {
+        ttt_h: 24.0,
+        tat_min: 6.0,
+        alpha: 1.0,
+        mf: 0.90,
+        c3: 15.0,
+        exact: 0.2108,
+        approximate: 0.2108,
+    },
+    Row {
+        ttt_h: 24.0,
+        tat_min: 6.0,
+        alpha: 1.0,
+        mf: 0.90,
+        c3: 5.0,
+        exact: 0.2937,
+        approximate: 0.2936,
+    },
+    Row {
+        ttt_h: 12.0,
+        tat_min: 3.0,
+        alpha: 0.3,
+        mf: 0.90,
+        c3: 25.0,
+        exact: 0.1003,
+        approximate: 0.1003,
+    },
+    Row {
+        ttt_h: 12.0,
+        tat_min: 0.0,
+        alpha: 0.3,
+        mf: 0.90,
+        c3: 25.0,
+        exact: 0.1121,
+        approximate: 0.1119,
+    },
+];
+
+fn mission() -> Mission {
+    missions::load("space-tug").expect("space-tug loads")
+}
+
+fn at(row: &Row) -> Mission {
+    let mut m = mission();
+    let sets: Vec<(String, f64)> = [
+        ("ttt_h", row.ttt_h),
+        ("tat_min", row.tat_min),
+        ("alpha", row.alpha),
+        ("mf", row.mf),
+        ("c3", row.c3),
+        ("isp", 444.0),
+    ]
+    .iter()
+    .map(|(n, v)| (n.to_string(), *v))
+    .collect();
+    m.set_all(&sets).unwrap();
+    m
+}
+
+#[test]
+fn table_one_approximate_rows_within_half_a_ten_thousandth() {
+    let start = std::time::Instant::now();
+    for (i, row) in TABLE_I.iter().enumerate() {
+        let (o, _) = at(row).solve().unwrap();
+        assert!(o.converged, "row {}: {}", i + 1, o.report);
+        assert!(o.residual_norm < 1e-9, "row {}: {}", i + 1, o.residual_norm);
+        let f = o.figure("payload_fraction").unwrap();
+        assert!(
+            (f - row.approximate).abs() < 5e-4,
+            "row {}: m_pl/m0 = {f:.5}, printed {}",
+            i + 1,
+            row.approximate
+        );
+        // The printed exact values differ from the approximate ones by at most 2e-4.
+        assert!((f - row.exact).abs() < 6e-4, "row {}", i + 1);
+        // The transfer orbit and the burns are what the paper describes.
+        let dva = o.figure("dva_m_s").unwrap();
+        assert!(dva > 0.0 && dva < 50.0, "row {}: dVa = {dva} m/s", i + 1);
+        let loss = o.figure("final_burn_loss_m_s").unwrap();
+        assert!(loss > 0.0 && loss < 4.0, "row {}: loss {loss} m/s", i + 1);
+        let trip = o.figure("trip_time_h").unwrap();
+        assert!((trip - row.ttt_h).abs() < 1e-9, "row {}: {trip} h", i + 1);
+        // The approximate payload is below the ideal one of eq. (1).
+        let ideal = o.figure("ideal_payload_fraction").unwrap();
+        let dv = space_tug::escape_impulse(398600.4, 6378.14 + 185.0, row.c3);
+        let expected = space_tug::ideal_payload_fraction(row.mf, dv, 444.0 * 9.80665e-3);
+        assert!((ideal - expected).abs() < 1e-12, "row {}", i + 1);
+        assert!(ideal - f > 0.0, "row {}", i + 1);
+    }
+    // Acceptance: all six rows in under a second (release); the test profile
+    // (opt-level 1) is allowed more.
+    assert!(
+        start.elapsed().as_secs_f64() < 10.0,
+        "{:?}",
+        start.elapsed()
+    );
+}
+
+#[test]
+fn printed_tat_order_does_not_fit() {
+    // Row 1 as transcribed (TAT = 3 min) lands on row 2's value instead.
+    let mut row = Row { ..TABLE_I[0] };
+    row.tat_min = 3.0;
+    let (o, _) = at(&row).solve().unwrap();
+    assert!(o.converged);
+    let f = o.figure("payload_fraction").unwrap();
+    assert!((f - 0.1227).abs() > 3e-3, "{f}");
+    assert!((f - 0.1287).abs() < 5e-4, "{f}");
+}
+
+#[test]
+fn jump_and_constants_of_the_motion_hold_on_the_solution() {
+    let m = mission();
+    let (o, table) = m.solve().unwrap();
+    assert!(o.converged, "{}", o.report);
+    let t = table.unwrap();
+    let (ts, mass) = (t.column("t_s").unwrap(), t.column("mass").unwrap());
+    let (lm, kappa) = (
+        t.column("lambda_over_m").unwrap(),
+        t.column("kappa").unwrap(),
+    );
+    // (B21) lambda x V + mu x r = 0 from (B22) at t0, through the coast and the jump.
+    for b in t.column("b21").unwrap() {
+        assert!(b.abs() < 1e-8, "(B21): {b:e}");
+    }
+    // (B9c): kappa(t0) = 0 at the circular start; the main burn thrusts (kappa > 0).
+    assert!(kappa[0].abs() < 1e-9, "{}", kappa[0]);
+    let t1 = o.figure("main_burn_s").unwrap();
+    let m_pl = o.figure("payload_fraction").unwrap();
+    let burn: Vec<usize> = (0..ts.len()).filter(|&i| ts[i] < t1 - 1e-9).collect();
+    assert!(burn.iter().skip(1).all(|&i| kappa[i] > 0.0));
+    // t1-: the last main-burn row; t2+: the first row with the payload gone.
+    let i1 = *burn.last().unwrap() + 1;
+    assert!((ts[i1] - t1).abs() < 1e-9);
+    let i2 = (0..ts.len())
+        .find(|&i| mass[i] < mass[i1] - m_pl / 2.0)
+        .unwrap();
+    assert!((mass[i1] - mass[i2] - m_pl).abs() < 1e-12);
+    assert!((ts[i2] - t1 - 180.0).abs() < 1e-3, "{}", ts[i2] - t1);
+    // (B16): lambda/m is the same at t1- and t2+, so kappa is too (sigma is continuous).
+    assert!(
+        (lm[i1] - lm[i2]).abs() < 1e-12 * lm[i1],
+        "{} {}",
+        lm[i1],
+        lm[i2]
+    );
+    assert!((kappa[i1] - kappa[i2]).abs() < 1e-9);
+    // The main burn thrusts near the velocity, the retro burn against it.
+    let cos = t.column("cos_thrust_velocity").unwrap();
+    assert!(burn.iter().all(|&i| cos[i] > 0.95), "main burn");
+    assert!((i2..ts.len()).all(|i| cos[i] < -0.95), "retro burn");
+    let c3 = o.figure("retro_burnout_c3").unwrap();
+    assert!((c3 + 9.45).abs() < 0.05, "C3 at retro burnout {c3}");
+}
+
+#[test]
+fn payload_loss_grows_with_turn_around_time_and_falls_with_trip_time() {
+    let solve = |sets: &[(&str, f64)]| {
+        let mut m = mission();
+        let s: Vec<(String, f64)> = sets.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+        m.set_all(&s).unwrap();
+        let (o, _) = m.solve().unwrap();
+        assert!(o.converged, "{sets:?}: {}", o.report);
+        o.figure("payload_loss").unwrap()
+    };
+    let base = [("alpha", 0.5), ("mf", 0.9), ("c3", 15.0)];
+    let with = |extra: (&str, f64)| {
+        let mut s = base.to_vec();
+        s.push(extra);
+        solve(&s)
+    };
+    let (tat0, tat3, tat6) = (
+        with(("tat_min", 0.0)),
+        with(("tat_min", 3.0)),
+        with(("tat_min", 6.0)),
+    );
+    assert!(
+        0.0 < tat0 && tat0 < tat3 && tat3 < tat6,
+        "{tat0} {tat3} {tat6}"
+    );
+    let (ttt12, ttt100) = (with(("ttt_h", 12.0)), with(("ttt_h", 100.0)));
+    assert!(ttt100 < tat3 && tat3 < ttt12, "{ttt100} {tat3} {ttt12}");
+}
