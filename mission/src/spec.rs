@@ -63,6 +63,13 @@ pub struct MissionSpec {
     /// Where a failed direct solve continues from.
     #[serde(default)]
     pub continuation: Option<ContinuationSpec>,
+    /// The name of another mission that is solved first, with this one's settings
+    /// (those it has), to start this one: every unknown of this mission still at
+    /// its declared guess takes the value of the other mission's unknown or figure
+    /// of the same name. Read by the application that knows the other missions
+    /// (`costate-models`); this crate only carries it.
+    #[serde(default)]
+    pub warm_start: Option<Text>,
 }
 
 /// A named number with its documentation and valid range.

@@ -44,6 +44,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ("turnpike", include_str!("../../missions/turnpike.toml")),
     ("dubins", include_str!("../../missions/dubins.toml")),
     ("space-tug", include_str!("../../missions/space-tug.toml")),
+    (
+        "space-tug-exact",
+        include_str!("../../missions/space-tug-exact.toml"),
+    ),
 ];
 
 /// Names of the missions `costate solve` knows.
@@ -55,6 +59,7 @@ pub const MISSIONS: &[&str] = &[
     "turnpike",
     "dubins",
     "space-tug",
+    "space-tug-exact",
 ];
 
 /// A declared mission bound to the registry, with its settings and solve options.
@@ -142,9 +147,65 @@ impl Mission {
         Ok((outcome, table))
     }
 
-    /// Solves and keeps every unknown (multipliers included).
+    /// Solves and keeps every unknown (multipliers included). A mission that
+    /// names a `warm_start` mission starts from that one's solution.
     pub fn solve_full(&self) -> Result<Solution, String> {
-        self.mission.solve(&self.options).map_err(|e| e.to_string())
+        match self.warm_started()? {
+            Some(m) => m.mission.solve(&m.options),
+            None => self.mission.solve(&self.options),
+        }
+        .map_err(|e| e.to_string())
+    }
+
+    /// This mission started from the solution of its `warm_start` mission (solved
+    /// with the settings the two share), or `None` when it names none or that
+    /// solve fails. Only unknowns still at their declared guess are replaced.
+    fn warm_started(&self) -> Result<Option<Mission>, String> {
+        let spec = &self.mission.spec;
+        let Some(name) = spec.warm_start.as_ref() else {
+            return Ok(None);
+        };
+        let mut first = find(name.get_ref())
+            .ok_or_else(|| format!("no warm-start mission `{}`", name.get_ref()))?;
+        let is_unknown = |m: &costate_mission::Mission, n: &str| {
+            m.spec.unknown.iter().any(|u| u.name.get_ref() == n)
+        };
+        let shared: Vec<(String, f64)> = self
+            .mission
+            .settings
+            .0
+            .iter()
+            .filter(|s| !is_unknown(&self.mission, &s.name) && !is_unknown(&first.mission, &s.name))
+            .filter(|s| first.mission.settings.find(&s.name).is_some())
+            .map(|s| (s.name.clone(), s.value))
+            .collect();
+        first.set_all(&shared)?;
+        first.options = self.options.clone();
+        let outcome = first
+            .mission
+            .solve(&first.options)
+            .map_err(|e| e.to_string())?
+            .outcome;
+        if !outcome.converged {
+            return Ok(None);
+        }
+        let values: Vec<(String, f64)> = spec
+            .unknown
+            .iter()
+            .filter(|u| self.mission.settings.get(u.name.get_ref()) == Some(u.guess))
+            .filter_map(|u| {
+                let n = u.name.get_ref();
+                outcome
+                    .unknowns
+                    .iter()
+                    .chain(&outcome.figures)
+                    .find(|(k, _)| k == n)
+                    .map(|(k, v)| (k.clone(), *v))
+            })
+            .collect();
+        let mut m = self.clone();
+        m.warm_start(&values)?;
+        Ok(Some(m))
     }
 
     /// Writes the trajectory table as CSV and the declared plot as SVG into
