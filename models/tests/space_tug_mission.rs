@@ -228,3 +228,70 @@ fn payload_loss_grows_with_turn_around_time_and_falls_with_trip_time() {
     let (ttt12, ttt100) = (with(("ttt_h", 12.0)), with(("ttt_h", 100.0)));
     assert!(ttt100 < tat3 && tat3 < ttt12, "{ttt100} {tat3} {ttt12}");
 }
+
+#[test]
+fn exact_method_converges_from_the_approximate_solution_on_every_row() {
+    for (i, row) in TABLE_I.iter().enumerate() {
+        let mut m = missions::load("space-tug-exact").unwrap();
+        let approx = at(row);
+        let sets: Vec<(String, f64)> = ["ttt_h", "tat_min", "alpha", "mf", "c3", "isp"]
+            .iter()
+            .map(|n| {
+                let p = approx
+                    .parameters()
+                    .into_iter()
+                    .find(|p| p.name == *n)
+                    .unwrap();
+                (n.to_string(), p.value)
+            })
+            .collect();
+        m.set_all(&sets).unwrap();
+        let (o, _) = m.solve().unwrap();
+        assert!(o.converged, "row {}: {}", i + 1, o.report);
+        assert!(o.iterations <= 10, "row {}: {} steps", i + 1, o.iterations);
+        let exact = o.figure("payload_fraction").unwrap();
+        let (a, _) = approx.solve().unwrap();
+        let approximate = a.figure("payload_fraction").unwrap();
+        // The paper: the methods differ by at most 2e-4 of m0.
+        assert!(
+            (exact - approximate).abs() < 2e-4,
+            "row {}: exact {exact:.5}, approximate {approximate:.5}",
+            i + 1
+        );
+        assert!(
+            (exact - row.exact).abs() < 5e-4,
+            "row {}: {exact:.5}",
+            i + 1
+        );
+        // A short apogee burn (the approximate impulse is under 50 m/s) and the
+        // final burn ends in the circular orbit.
+        let dva = o.figure("dva_m_s").unwrap();
+        assert!(dva > 0.0 && dva < 50.0, "row {}: {dva}", i + 1);
+        assert!((o.figure("final_alt_km").unwrap() - 185.0).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn exact_method_needs_the_approximate_start() {
+    // The declared guesses are a solution of row 2 (TAT = 3 min); at TAT = 6 min
+    // the same guesses, without the approximate method's start, do not even give a
+    // trajectory (the retro burnout guess lies before the end of the longer coast),
+    // while the warm-started solve converges.
+    let text = missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "space-tug-exact")
+        .unwrap()
+        .1;
+    let cold_text = text.replace("warm_start = \"space-tug\"\n", "");
+    assert_ne!(cold_text, text);
+    let mut cold = Mission::from_toml("cold.toml", &cold_text).unwrap();
+    let mut warm = missions::load("space-tug-exact").unwrap();
+    for m in [&mut cold, &mut warm] {
+        m.set_all(&[("tat_min".to_string(), 6.0)]).unwrap();
+    }
+    cold.options.auto_continue = false;
+    let (c, _) = cold.solve().unwrap();
+    assert!(!c.converged);
+    let (w, _) = warm.solve().unwrap();
+    assert!(w.converged, "{}", w.report);
+}
