@@ -295,3 +295,99 @@ fn exact_method_needs_the_approximate_start() {
     let (w, _) = warm.solve().unwrap();
     assert!(w.converged, "{}", w.report);
 }
+
+/// The mission's `[define]` block, for a probe mission that evaluates the
+/// definitions at a chosen state.
+fn defines() -> String {
+    let text = missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "space-tug")
+        .unwrap()
+        .1;
+    let a = text.find("[define]").unwrap();
+    let b = text.find("[start]").unwrap();
+    text[a..b].to_string()
+}
+
+/// `dva` and its printed partials (B25)-(B26) at the state (r, v), by a one-arc
+/// probe mission (the figures are evaluated at the start of the arc).
+fn probe(r: [f64; 2], v: [f64; 2]) -> (f64, [f64; 4]) {
+    let text = format!(
+        r#"name = "probe"
+title = "evaluates the space-tug definitions"
+unknown = [{{ name = "k", guess = 0.5 }}]
+target = [{{ name = "k", expr = "rho = 0" }}]
+figure = [
+  {{ name = "dva", expr = "dva", at = "start" }},
+  {{ name = "dr0", expr = "ddva_dr[0]", at = "start" }},
+  {{ name = "dr1", expr = "ddva_dr[1]", at = "start" }},
+  {{ name = "dv0", expr = "ddva_dv[0]", at = "start" }},
+  {{ name = "dv1", expr = "ddva_dv[1]", at = "start" }},
+]
+[settings]
+rx = {{ default = {}, min = -1e6, max = 1e6 }}
+ry = {{ default = {}, min = -1e6, max = 1e6 }}
+vx = {{ default = {}, min = -100, max = 100 }}
+vy = {{ default = {}, min = -100, max = 100 }}
+gm_earth = {{ default = 398600.4 }}
+r_earth = {{ default = 6378.14 }}
+alt_km = {{ default = 185.0 }}
+g0 = {{ default = 9.80665 }}
+isp = {{ default = 444.0 }}
+loss_factor = {{ default = 1.0 }}
+mf = {{ default = 0.9 }}
+c3 = {{ default = 15.0 }}
+m_pl = {{ default = 0.1 }}
+{}
+[start]
+values = {{ v = "[vx, vy, 0]", r = "[rx, ry, 0]", m = "1", tau = "0", lambda = "[1, 0, 0]", mu = "[0, 0, 0]", sigma = "1", rho = "k" }}
+[[arc]]
+name = "coast"
+model = "space_tug"
+params = {{ gm = "gm_earth", c = "4.35", beta = "0", u = "0" }}
+end = {{ at = "1" }}
+[objective]
+maximize = "m"
+conditions = "declared"
+"#,
+        r[0],
+        r[1],
+        v[0],
+        v[1],
+        defines()
+    );
+    let m = Mission::from_toml("probe.toml", &text).unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{}", o.report);
+    let f = |n: &str| o.figure(n).unwrap();
+    (f("dva"), [f("dr0"), f("dr1"), f("dv0"), f("dv1")])
+}
+
+#[test]
+fn printed_partials_b25_b26_agree_with_differences_of_b24() {
+    // An outbound elliptic state (its perigee is above 185 km, so the apogee
+    // impulse lowers it: dVa < 0).
+    let (r, v) = ([30000.0, 8000.0], [2.0, 3.5]);
+    let (dva, partials) = probe(r, v);
+    assert!(dva < -0.1 && dva > -1.0, "{dva}");
+    let (hr, hv) = (1e-2, 1e-6);
+    let central = |i: usize| {
+        let (mut rp, mut vp, mut rm, mut vm) = (r, v, r, v);
+        let h = if i < 2 { hr } else { hv };
+        if i < 2 {
+            rp[i] += h;
+            rm[i] -= h;
+        } else {
+            vp[i - 2] += h;
+            vm[i - 2] -= h;
+        }
+        (probe(rp, vp).0 - probe(rm, vm).0) / (2.0 * h)
+    };
+    for (i, p) in partials.iter().enumerate() {
+        let d = central(i);
+        assert!(
+            (p - d).abs() < 1e-6 * d.abs().max(1e-6),
+            "partial {i}: (B25) {p:e}, differences {d:e}"
+        );
+    }
+}
