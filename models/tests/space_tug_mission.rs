@@ -391,3 +391,48 @@ fn printed_partials_b25_b26_agree_with_differences_of_b24() {
         );
     }
 }
+
+#[test]
+fn exact_solution_obeys_the_switching_law_on_every_arc() {
+    // (B5): u = 1 where kappa > 0 and 0 where kappa < 0. The switch times are
+    // unknowns with kappa = 0 there; this checks the sign in between. The apogee
+    // burn is nearly a touch point (kappa of order 1e-11 on it, against 0.09 after
+    // the payload release), hence the tolerance.
+    let m = missions::load("space-tug-exact").unwrap();
+    let (o, table) = m.solve().unwrap();
+    assert!(o.converged, "{}", o.report);
+    let u = |n: &str| o.unknowns.iter().find(|(k, _)| k == n).unwrap().1;
+    let t1 = o.figure("main_burn_s").unwrap();
+    let t2 = t1 + 180.0;
+    assert!((o.figure("retro_burn_s").unwrap() - (u("t_retro_off") - t2)).abs() < 1e-3);
+    // The turn-around coast is imposed (beta = 0 whatever kappa says) and is not
+    // checked; kappa starts it positive.
+    let switches = [
+        (0.0, t1, true),
+        (t2 + 1e-3, u("t_retro_off"), true),
+        (u("t_retro_off"), u("t_apogee_on"), false),
+        (u("t_apogee_on"), u("t_apogee_off"), true),
+        (u("t_apogee_off"), u("t_final_on"), false),
+        (u("t_final_on"), 86400.0, true),
+    ];
+    let t = table.unwrap();
+    let (ts, kappa) = (t.column("t_s").unwrap(), t.column("kappa").unwrap());
+    let mut checked = [0usize; 6];
+    for (&ti, &k) in ts.iter().zip(&kappa) {
+        for (j, &(a, b, burn)) in switches.iter().enumerate() {
+            let margin = 1e-6 * (b - a);
+            if ti > a + margin && ti < b - margin {
+                checked[j] += 1;
+                if burn {
+                    assert!(k > -1e-12, "arc {j} (burn) at t = {ti}: kappa = {k:e}");
+                } else {
+                    assert!(k < 1e-12, "arc {j} (coast) at t = {ti}: kappa = {k:e}");
+                }
+            }
+        }
+    }
+    assert!(checked.iter().all(|&c| c > 3), "{checked:?}");
+    // The retro burn starts with the kappa the main burn ended with (B16) and the
+    // final burn is still on at t = TTT.
+    assert!(*kappa.last().unwrap() > 0.0);
+}
