@@ -38,7 +38,9 @@ pub struct MissionSpec {
     /// Named expressions (`ra = "a*(1 + e)"`): a name defined here stands for
     /// its expression, in parentheses, wherever an expression uses it, and is
     /// read in that expression's scope (so a definition may use the variables
-    /// of the arc where it is used). A definition may use earlier ones.
+    /// of the arc where it is used). A definition may use earlier ones, and
+    /// hides a model variable of the same name; a mistake inside it is reported
+    /// at the expression that uses it.
     #[serde(default)]
     pub define: OrderedMap<Text>,
     /// The arcs, in order.

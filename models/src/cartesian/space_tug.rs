@@ -36,6 +36,11 @@
 //!   supplied per arc; the jumps of `rho - H` at t1 and t2, (B12)-(B13), are
 //!   junction conditions for the runtime.
 //! - (B3a), (B3c), (B4), (B6) agree with the derivation.
+//!
+//! The missions `space-tug` (appendix B's approximate method) and
+//! `space-tug-exact` (all seven phases) are built on this model; the misprints
+//! of (B17), (B22), (B23a) and (B26) are documented in their files and in
+//! `docs/space-tug.md`.
 
 use costate_macros::hamiltonian;
 
