@@ -273,10 +273,9 @@ fn exact_method_converges_from_the_approximate_solution_on_every_row() {
 
 #[test]
 fn exact_method_needs_the_approximate_start() {
-    // The declared guesses are a solution of row 2 (TAT = 3 min); at TAT = 6 min
-    // the same guesses, without the approximate method's start, do not even give a
-    // trajectory (the retro burnout guess lies before the end of the longer coast),
-    // while the warm-started solve converges.
+    // The declared guesses are round numbers of the right size; without the
+    // approximate method's start they do not lead to the solution (the paper's
+    // "extremely sensitive" problem), while the warm-started solve converges.
     let text = missions::SHIPPED
         .iter()
         .find(|(n, _)| *n == "space-tug-exact")
@@ -284,16 +283,20 @@ fn exact_method_needs_the_approximate_start() {
         .1;
     let cold_text = text.replace("warm_start = \"space-tug\"\n", "");
     assert_ne!(cold_text, text);
-    let mut cold = Mission::from_toml("cold.toml", &cold_text).unwrap();
-    let mut warm = missions::load("space-tug-exact").unwrap();
-    for m in [&mut cold, &mut warm] {
-        m.set_all(&[("tat_min".to_string(), 6.0)]).unwrap();
+    for tat in [3.0, 6.0] {
+        let mut cold = Mission::from_toml("cold.toml", &cold_text).unwrap();
+        let mut warm = missions::load("space-tug-exact").unwrap();
+        for m in [&mut cold, &mut warm] {
+            m.set_all(&[("tat_min".to_string(), tat)]).unwrap();
+            m.options.table = false;
+        }
+        cold.options.auto_continue = false;
+        let (c, _) = cold.solve().unwrap();
+        assert!(!c.converged, "TAT {tat}: {}", c.report);
+        let (w, _) = warm.solve().unwrap();
+        assert!(w.converged, "TAT {tat}: {}", w.report);
+        assert!(w.iterations <= 6, "TAT {tat}: {} steps", w.iterations);
     }
-    cold.options.auto_continue = false;
-    let (c, _) = cold.solve().unwrap();
-    assert!(!c.converged);
-    let (w, _) = warm.solve().unwrap();
-    assert!(w.converged, "{}", w.report);
 }
 
 /// The mission's `[define]` block, for a probe mission that evaluates the
