@@ -179,6 +179,8 @@ pub struct Scope {
     pub n_inputs: usize,
     /// Names that exist but may not be used here, with the reason.
     forbidden: HashMap<String, String>,
+    /// Values of the `grad(f, x)` calls lowered so far (hidden names).
+    n_grads: usize,
 }
 
 impl Scope {
@@ -190,6 +192,7 @@ impl Scope {
             slot: HashMap::new(),
             n_inputs: 0,
             forbidden: HashMap::new(),
+            n_grads: 0,
         }
     }
 
@@ -286,12 +289,130 @@ impl Scope {
     }
 
     /// Reads `t` as an expression of this scope's names.
+    ///
+    /// `grad(f, x)` is the derivative of the scalar expression `f` with respect
+    /// to the variable `x` of this scope (a scalar, or a 3-vector whose gradient
+    /// is a 3-vector), formed exactly in the graph.
     pub fn expr(&mut self, src: &Source, t: &Text, item: &str) -> Result<Value, MissionError> {
         let e = src.parse(t, item)?;
         if let Some((name, why)) = first_forbidden(&e, &self.forbidden) {
             return Err(src.error(t, item, format!("`{name}` cannot be used here: {why}")));
         }
-        if let Err(errors) = self.ns.check(&e) {
+        let e = self.lower_grads(e, src, t, item)?;
+        self.lower_checked(&e, src, t, item)
+    }
+
+    /// Replaces every `grad(f, x)` in `e` (innermost first) by a hidden name
+    /// bound to its value.
+    fn lower_grads(
+        &mut self,
+        e: Expr,
+        src: &Source,
+        t: &Text,
+        item: &str,
+    ) -> Result<Expr, MissionError> {
+        Ok(match e {
+            Expr::Call { func, args, loc } if func.text == "grad" => {
+                let mut args = args
+                    .into_iter()
+                    .map(|a| self.lower_grads(a, src, t, item))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let bad = |why: &str| {
+                    src.error(
+                        t,
+                        item,
+                        format!("`{}`: grad(f, x): {why}", short(t.get_ref())),
+                    )
+                };
+                if args.len() != 2 {
+                    return Err(bad("two arguments, a scalar expression and a variable"));
+                }
+                let x = match args.pop() {
+                    Some(Expr::Name(n)) => n.text,
+                    _ => return Err(bad("the second argument is a variable's name")),
+                };
+                let f = args.pop().expect("two arguments");
+                let syms: Vec<Sym> = match self.env.get(&x) {
+                    Some(Value::Scalar(e)) => self.g.sym_of(*e).into_iter().collect(),
+                    Some(Value::Vector(v)) => {
+                        v.0.iter().filter_map(|&c| self.g.sym_of(c)).collect()
+                    }
+                    None => Vec::new(),
+                };
+                let vector = matches!(self.env.get(&x), Some(Value::Vector(_)));
+                if syms.len() != if vector { 3 } else { 1 } {
+                    return Err(bad(&format!("`{}` is not a variable here", short(&x))));
+                }
+                let fv = match self.lower_checked(&f, src, t, item)? {
+                    Value::Scalar(e) => e,
+                    Value::Vector(_) => return Err(bad("the first argument is a scalar")),
+                };
+                let d: Vec<ExprId> = syms.iter().map(|&s| self.g.derivative(fv, s)).collect();
+                let name = format!("grad#{}", self.n_grads);
+                self.n_grads += 1;
+                let (value, shape) = if vector {
+                    (Value::Vector(Vec3([d[0], d[1], d[2]])), Shape::Vector3)
+                } else {
+                    (Value::Scalar(d[0]), Shape::Scalar)
+                };
+                self.ns.declare(&name, shape);
+                self.env.insert(name.clone(), value);
+                Expr::Name(costate_codegen::model::spec::Name { text: name, loc })
+            }
+            Expr::Call { func, args, loc } => Expr::Call {
+                func,
+                args: args
+                    .into_iter()
+                    .map(|a| self.lower_grads(a, src, t, item))
+                    .collect::<Result<Vec<_>, _>>()?,
+                loc,
+            },
+            Expr::Neg { arg, loc } => Expr::Neg {
+                arg: Box::new(self.lower_grads(*arg, src, t, item)?),
+                loc,
+            },
+            Expr::Binary {
+                op,
+                lhs,
+                rhs,
+                op_loc,
+            } => Expr::Binary {
+                op,
+                lhs: Box::new(self.lower_grads(*lhs, src, t, item)?),
+                rhs: Box::new(self.lower_grads(*rhs, src, t, item)?),
+                op_loc,
+            },
+            Expr::Index {
+                base,
+                index,
+                index_loc,
+                loc,
+            } => Expr::Index {
+                base: Box::new(self.lower_grads(*base, src, t, item)?),
+                index,
+                index_loc,
+                loc,
+            },
+            Expr::Vector { items, loc } => Expr::Vector {
+                items: items
+                    .into_iter()
+                    .map(|a| self.lower_grads(a, src, t, item))
+                    .collect::<Result<Vec<_>, _>>()?,
+                loc,
+            },
+            other => other,
+        })
+    }
+
+    /// Checks the names and shapes of `e` and lowers it into the graph.
+    fn lower_checked(
+        &mut self,
+        e: &Expr,
+        src: &Source,
+        t: &Text,
+        item: &str,
+    ) -> Result<Value, MissionError> {
+        if let Err(errors) = self.ns.check(e) {
             let first = &errors[0];
             let (line, _) = line_column(first.loc.start);
             let base = src.line(t);
@@ -306,7 +427,7 @@ impl Scope {
                 format!("`{}`: {}", short(t.get_ref()), first.message),
             ));
         }
-        Ok(lower_expr(&mut self.g, &self.env, &e))
+        Ok(lower_expr(&mut self.g, &self.env, e))
     }
 
     /// Whether `e` depends on any input slot in `slots`.

@@ -125,3 +125,32 @@ fn warm_start_takes_unknowns_still_at_their_guess_from_the_other_mission() {
     let (o, _) = far.solve().unwrap();
     assert!(!o.converged);
 }
+
+#[test]
+fn grad_is_the_exact_derivative_with_respect_to_a_variable() {
+    // At the start x = -1: d(x^3 + x lam_v)/dx = 3 x^2 + lam_v.
+    let text = edited(
+        "  { name = \"x_tf\", expr = \"x\" },",
+        "  { name = \"x_tf\", expr = \"x\" },\n  { name = \"g0\", expr = \"grad(x^3 + x*lam_v, x)\", at = \"start\" },\n  { name = \"l0\", expr = \"lam_v\", at = \"start\" },",
+    );
+    let m = Mission::from_toml("grad.toml", &text).unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{}", o.report);
+    let (g, l) = (o.figure("g0").unwrap(), o.figure("l0").unwrap());
+    assert!((g - (3.0 + l)).abs() < 1e-12, "{g} {l}");
+    // The second argument must be a variable of the scope, the first a scalar.
+    for (bad, why) in [
+        ("grad(x, 2)", "variable's name"),
+        ("grad(x, nothing)", "not a variable here"),
+        ("grad(x)", "two arguments"),
+    ] {
+        let text = edited(
+            "  { name = \"x_tf\", expr = \"x\" },",
+            &format!(
+                "  {{ name = \"x_tf\", expr = \"x\" }},\n  {{ name = \"bad\", expr = \"{bad}\" }},"
+            ),
+        );
+        let e = err(Mission::from_toml("bad.toml", &text));
+        assert!(e.contains(why), "{bad}: {e}");
+    }
+}

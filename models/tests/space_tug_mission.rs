@@ -312,9 +312,10 @@ fn defines() -> String {
     text[a..b].to_string()
 }
 
-/// `dva` and its printed partials (B25)-(B26) at the state (r, v), by a one-arc
-/// probe mission (the figures are evaluated at the start of the arc).
-fn probe(r: [f64; 2], v: [f64; 2]) -> (f64, [f64; 4]) {
+/// `dva`, its printed partials (B25)-(B26) and the generator's gradients
+/// `grad(dva, r)`, `grad(dva, v)` at the state (r, v), by a one-arc probe mission
+/// (the figures are evaluated at the start of the arc).
+fn probe(r: [f64; 2], v: [f64; 2]) -> (f64, [f64; 4], [f64; 4]) {
     let text = format!(
         r#"name = "probe"
 title = "evaluates the space-tug definitions"
@@ -326,6 +327,10 @@ figure = [
   {{ name = "dr1", expr = "ddva_dr[1]", at = "start" }},
   {{ name = "dv0", expr = "ddva_dv[0]", at = "start" }},
   {{ name = "dv1", expr = "ddva_dv[1]", at = "start" }},
+  {{ name = "gr0", expr = "grad(dva, r)[0]", at = "start" }},
+  {{ name = "gr1", expr = "grad(dva, r)[1]", at = "start" }},
+  {{ name = "gv0", expr = "grad(dva, v)[0]", at = "start" }},
+  {{ name = "gv1", expr = "dot(grad(dva, v), [0, 1, 0])", at = "start" }},
 ]
 [settings]
 rx = {{ default = {}, min = -1e6, max = 1e6 }}
@@ -363,15 +368,19 @@ conditions = "declared"
     let (o, _) = m.solve().unwrap();
     assert!(o.converged, "{}", o.report);
     let f = |n: &str| o.figure(n).unwrap();
-    (f("dva"), [f("dr0"), f("dr1"), f("dv0"), f("dv1")])
+    (
+        f("dva"),
+        [f("dr0"), f("dr1"), f("dv0"), f("dv1")],
+        [f("gr0"), f("gr1"), f("gv0"), f("gv1")],
+    )
 }
 
 #[test]
-fn printed_partials_b25_b26_agree_with_differences_of_b24() {
+fn printed_partials_b25_b26_agree_with_the_generated_gradient_of_b24() {
     // An outbound elliptic state (its perigee is above 185 km, so the apogee
     // impulse lowers it: dVa < 0).
     let (r, v) = ([30000.0, 8000.0], [2.0, 3.5]);
-    let (dva, partials) = probe(r, v);
+    let (dva, partials, generated) = probe(r, v);
     assert!(dva < -0.1 && dva > -1.0, "{dva}");
     let (hr, hv) = (1e-2, 1e-6);
     let central = |i: usize| {
@@ -386,11 +395,16 @@ fn printed_partials_b25_b26_agree_with_differences_of_b24() {
         }
         (probe(rp, vp).0 - probe(rm, vm).0) / (2.0 * h)
     };
-    for (i, p) in partials.iter().enumerate() {
+    for (i, (p, g)) in partials.iter().zip(&generated).enumerate() {
+        // The generator's gradient (used by the conditions) and the printed forms.
+        assert!(
+            (p - g).abs() < 1e-10 * g.abs(),
+            "partial {i}: (B25) {p:e}, generator {g:e}"
+        );
         let d = central(i);
         assert!(
-            (p - d).abs() < 1e-6 * d.abs().max(1e-6),
-            "partial {i}: (B25) {p:e}, differences {d:e}"
+            (g - d).abs() < 1e-6 * d.abs().max(1e-6),
+            "partial {i}: generator {g:e}, differences {d:e}"
         );
     }
 }
