@@ -34,7 +34,7 @@ fn main() {
         .iter()
         .map(|(n, v)| (n.to_string(), *v))
         .collect();
-        let mut solve = |name: &str| {
+        let solve = |name: &str| {
             let mut m = missions::load(name).expect("shipped");
             m.options.table = false;
             m.set_all(&sets).expect("valid settings");
