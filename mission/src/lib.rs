@@ -81,14 +81,7 @@ impl Mission {
     /// Reads a mission file's text (`file` names it in messages) and resolves it.
     pub fn from_toml(file: &str, text: &str, registry: Registry<'_>) -> Result<Mission, Errors> {
         let spec = MissionSpec::from_toml(file, text)?;
-        Mission::load(
-            spec,
-            Source {
-                file: file.to_string(),
-                text: text.to_string(),
-            },
-            registry,
-        )
+        Mission::load(spec, Source::new(file, text), registry)
     }
 
     /// Resolves a declaration: models, settings, and a trial build with the
@@ -99,6 +92,30 @@ impl Mission {
         registry: Registry<'_>,
     ) -> Result<Mission, Errors> {
         let mut errors = Errors::default();
+        let mut source = source;
+        for (name, t) in spec.define.iter() {
+            if !valid_name(name) {
+                errors.push(source.error(
+                    t,
+                    &format!("define {}", scope::short(name)),
+                    "a definition's name is a letter followed by letters, digits and `_`",
+                ));
+                continue;
+            }
+            if spec.settings.get(name).is_some()
+                || spec.unknown.iter().any(|u| u.name.get_ref() == name)
+            {
+                errors.push(source.error(
+                    t,
+                    &format!("define {name}"),
+                    "also a setting or an unknown; a definition needs a name of its own",
+                ));
+                continue;
+            }
+            if let Err(e) = source.define(name, t) {
+                errors.push(e);
+            }
+        }
         let name = spec.name.get_ref();
         if name.is_empty()
             || !name

@@ -35,6 +35,14 @@ pub struct MissionSpec {
     #[serde(default)]
     pub unknown: Vec<UnknownSpec>,
     pub start: StartSpec,
+    /// Named expressions (`ra = "a*(1 + e)"`): a name defined here stands for
+    /// its expression, in parentheses, wherever an expression uses it, and is
+    /// read in that expression's scope (so a definition may use the variables
+    /// of the arc where it is used). A definition may use earlier ones, and
+    /// hides a model variable of the same name; a mistake inside it is reported
+    /// at the expression that uses it.
+    #[serde(default)]
+    pub define: OrderedMap<Text>,
     /// The arcs, in order.
     pub arc: Vec<ArcSpec>,
     pub objective: ObjectiveSpec,
@@ -57,6 +65,13 @@ pub struct MissionSpec {
     /// Where a failed direct solve continues from.
     #[serde(default)]
     pub continuation: Option<ContinuationSpec>,
+    /// The name of another mission that is solved first, with this one's settings
+    /// (those it has), to start this one: every unknown of this mission still at
+    /// its declared guess takes the value of the other mission's unknown or figure
+    /// of the same name. Read by the application that knows the other missions
+    /// (`costate-models`); this crate only carries it.
+    #[serde(default)]
+    pub warm_start: Option<Text>,
 }
 
 /// A named number with its documentation and valid range.
@@ -174,6 +189,23 @@ pub struct ObjectiveSpec {
     pub maximize: Option<Text>,
     #[serde(default)]
     pub minimize: Option<Text>,
+    /// `"derived"` (the default): the layer derives the transversality, H(tf)
+    /// and matching conditions (see `build`). `"declared"`: the mission's
+    /// targets are the complete set of necessary conditions, derived by hand
+    /// (as papers that eliminate their multipliers analytically do); the layer
+    /// adds none, and the objective (which may then use the unknowns, e.g. a
+    /// payload that enters a junction) is only reported.
+    #[serde(default)]
+    pub conditions: Option<Text>,
+}
+
+impl ObjectiveSpec {
+    /// Whether the targets are the declared, complete set of conditions.
+    pub fn declared(&self) -> bool {
+        self.conditions
+            .as_ref()
+            .is_some_and(|c| c.get_ref().trim() == "declared")
+    }
 }
 
 /// `expr = 0` at the end of the last arc (or of arc `at`).
