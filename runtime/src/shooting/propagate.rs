@@ -37,12 +37,19 @@ pub(crate) fn propagate(
     let no_inputs = |_t: f64, _p: &mut [f64]| {};
     let inputs = arc.inputs.unwrap_or(&no_inputs);
     let mut prop = Propagator::with_inputs(model, p, inputs, options.clone()).map_err(err)?;
-    if control_sensitivities {
-        prop = prop.with_sensitivity_control(SensitivityControl::Include {
+    // Shooting keeps the state-only step control unless asked: a residual
+    // evaluated alone (a line-search trial) must see the step sequence of the
+    // same residual evaluated with its partials, or Newton's last steps see
+    // the difference between two integrations as noise (the propagator's own
+    // default, `Scaled`, would let the sensitivities move the steps).
+    prop = prop.with_sensitivity_control(if control_sensitivities {
+        SensitivityControl::Include {
             rtol: options.rtol.at(0),
             atol: options.atol.at(0),
-        });
-    }
+        }
+    } else {
+        SensitivityControl::StateOnly
+    });
 
     let mut p_event = p.to_vec();
     let g = move |t: f64, w: &[f64]| {
