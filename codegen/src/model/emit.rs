@@ -136,327 +136,207 @@ fn description(doc: &[String]) -> String {
         .join(" ")
 }
 
+/// What every generated item needs: the model, its derivation, how symbols
+/// are read, and the dimensions as literals.
+struct Emitter<'c, 'a> {
+    m: &'c Checked<'a>,
+    d: &'c Derived,
+    reads: Reads,
+    dim: usize,
+    np: usize,
+    nu: usize,
+}
+
+/// Writes output `i` of a program to `slice[i]`.
+fn write_to(slice: TokenStream) -> impl Fn(usize) -> TokenStream {
+    move |i| {
+        let i = lit(i);
+        quote!(#slice[#i])
+    }
+}
+
+fn out0(_: usize) -> TokenStream {
+    quote!(out[0])
+}
+
+/// The bodies of the function methods (`function`, `function_dual`,
+/// `function_gradient`, `function_param_gradient`): one match arm per declared
+/// function each, and whether each method reads `t`.
+struct FunctionArms {
+    value: Vec<TokenStream>,
+    dual: Vec<TokenStream>,
+    gradient: Vec<TokenStream>,
+    param_gradient: Vec<TokenStream>,
+    value_t: bool,
+    dual_t: bool,
+    gradient_t: bool,
+    param_gradient_t: bool,
+}
+
 /// Emits everything for a derived model.
 pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
-    let spec = m.spec;
-    let ty = &spec.type_name;
     let l = &d.lowered;
-    let g = &l.g;
-    let reads = Reads::new(d);
-    let dim = l.y.len();
-    let np = l.p.len();
-    let nu = l.u.len();
-    let (dim_l, np_l, nu_l, nx_l) = (lit(dim), lit(np), lit(nu), lit(dim / 2));
-    let jac_len = lit(dim * dim);
-    let pjac_len = lit(dim * np);
-
-    // Static descriptions.
-    let name = &spec.name;
-    let desc = description(&spec.doc);
-    let doc_attrs = spec.doc.iter().map(|line| quote!(#[doc = #line]));
-    let indep = &m.independent.text;
-    let states = m.states.iter().map(|s| {
-        let (n, c, sh) = (&s.name.text, &s.costate.text, shape_tokens(s.shape));
-        quote!(::costate_runtime::StateInfo { name: #n, costate: #c, shape: #sh })
-    });
-    let params = spec.decls.iter().filter_map(|decl| {
-        let (name, shape, kind) = match decl {
-            Decl::Param { name, shape } => {
-                (name, shape, quote!(::costate_runtime::ParamKind::Constant))
-            }
-            Decl::Input { name, shape } => {
-                (name, shape, quote!(::costate_runtime::ParamKind::Input))
-            }
-            _ => return None,
-        };
-        let (n, sh) = (&name.text, shape_tokens(*shape));
-        Some(quote!(::costate_runtime::ParamInfo { name: #n, shape: #sh, kind: #kind }))
-    });
-    let controls = m.controls.iter().map(|c| {
-        let (n, sh) = (&c.name.text, shape_tokens(c.shape));
-        quote!(::costate_runtime::ControlInfo { name: #n, shape: #sh })
-    });
-    let functions = m.functions.iter().map(|f| {
-        let n = &f.name.text;
-        let kind = match f.kind {
-            FunctionKind::Boundary => quote!(::costate_runtime::FunctionKind::Boundary),
-            FunctionKind::Switching => quote!(::costate_runtime::FunctionKind::Switching),
-        };
-        quote!(::costate_runtime::FunctionInfo { name: #n, kind: #kind })
-    });
-    let order: Vec<String> = l.y.iter().map(|&s| g.sym_name(s).to_string()).collect();
-    let param_order: Vec<String> = l.p.iter().map(|&s| g.sym_name(s).to_string()).collect();
-
-    // rhs, jacobian, rhs + jacobian.
-    let jac_flat: Vec<ExprId> = d.jacobian.iter().flatten().copied().collect();
-    let pjac_flat: Vec<ExprId> = d.param_jacobian.iter().flatten().copied().collect();
-    let write_dy = |i: usize| {
-        let i = lit(i);
-        quote!(dy[#i])
-    };
-    let write_jac = |i: usize| {
-        let i = lit(i);
-        quote!(jac[#i])
-    };
-    let dy_sink: Sink = (quote!(dy), dim, 0..dim);
-    let jac_sink: Sink = (quote!(jac), dim * dim, 0..dim * dim);
-    let (rhs_body, rhs_t) = body(
+    let e = Emitter {
+        m,
         d,
-        &reads,
-        &d.rhs,
-        Num::F64,
-        false,
-        &write_dy,
-        std::slice::from_ref(&dy_sink),
-    );
-    let (jac_body, jac_t) = body(
-        d,
-        &reads,
-        &jac_flat,
-        Num::F64,
-        true,
-        &write_jac,
-        std::slice::from_ref(&jac_sink),
-    );
-    let both: Vec<ExprId> = d.rhs.iter().chain(&jac_flat).copied().collect();
-    let write_both = |i: usize| {
-        if i < dim {
-            write_dy(i)
-        } else {
-            write_jac(i - dim)
-        }
+        reads: Reads::new(d),
+        dim: l.y.len(),
+        np: l.p.len(),
+        nu: l.u.len(),
     };
-    let (both_body, both_t) = body(
-        d,
-        &reads,
-        &both,
-        Num::F64,
-        true,
-        &write_both,
-        &[
-            dy_sink.clone(),
-            (quote!(jac), dim * dim, dim..dim + dim * dim),
-        ],
-    );
-    let (pjac_body, pjac_t) = body(
-        d,
-        &reads,
-        &pjac_flat,
-        Num::F64,
-        true,
-        &write_jac,
-        &[(quote!(jac), dim * np, 0..dim * np)],
-    );
-    let out0 = |_: usize| quote!(out[0]);
-    let (h_body, h_t) = body(d, &reads, &[d.hamiltonian], Num::F64, false, &out0, &[]);
-    let laws: Vec<ExprId> = d.control_map.iter().map(|(_, e)| *e).collect();
-    let write_u = |i: usize| {
-        let i = lit(i);
-        quote!(u[#i])
-    };
-    let (u_body, u_t) = body(
-        d,
-        &reads,
-        &laws,
-        Num::F64,
-        false,
-        &write_u,
-        &[(quote!(u), nu, 0..nu)],
-    );
-
-    let (rhs_dual_body, rhs_dual_t) = body(
-        d,
-        &reads,
-        &d.rhs,
-        Num::Dual,
-        false,
-        &write_dy,
-        std::slice::from_ref(&dy_sink),
-    );
-    let (hopen_body, hopen_t) = body(d, &reads, &[l.h], Num::Dual, false, &out0, &[]);
-    let (hdual_body, hdual_t) = body(d, &reads, &[d.hamiltonian], Num::Dual, false, &out0, &[]);
-
-    // Functions: one match arm each.
-    let mut f_arms = Vec::new();
-    let mut fd_arms = Vec::new();
-    let mut fg_arms = Vec::new();
-    let (mut f_t, mut fd_t, mut fg_t) = (false, false, false);
-    let write_grad = |i: usize| {
-        if i < dim {
-            let i = lit(i);
-            quote!(grad[#i])
-        } else {
-            quote!(dt[0])
-        }
-    };
-    let mut fp_arms = Vec::new();
-    let mut fp_t = false;
-    let write_pgrad = |i: usize| {
-        let i = lit(i);
-        quote!(grad[#i])
-    };
-    for (k, (&f, grad)) in d.functions.iter().zip(&d.function_gradients).enumerate() {
-        let (b, ut) = body(
-            d,
-            &reads,
-            &d.function_param_gradients[k],
-            Num::F64,
-            true,
-            &write_pgrad,
-            &[(quote!(grad), np, 0..np)],
-        );
-        fp_t |= ut;
-        let k = lit(k);
-        fp_arms.push(quote!(#k => { grad.fill(0.0); #b true }));
-        let (b, ut) = body(d, &reads, &[f], Num::F64, false, &out0, &[]);
-        f_t |= ut;
-        f_arms.push(quote!(#k => { let mut out = [0.0_f64; 1]; #b out[0] }));
-        let (b, ut) = body(d, &reads, &[f], Num::Dual, false, &out0, &[]);
-        fd_t |= ut;
-        fd_arms.push(quote!(#k => { let mut out = [D::from(0.0); 1]; #b out[0] }));
-        let (b, ut) = body(
-            d,
-            &reads,
-            grad,
-            Num::F64,
-            true,
-            &write_grad,
-            &[(quote!(grad), dim, 0..dim)],
-        );
-        fg_t |= ut;
-        fg_arms.push(quote!(#k => { let mut dt = [0.0_f64; 1]; grad.fill(0.0); #b dt[0] }));
-    }
-    // Exact for every declared function, so `true` except for an index out of
-    // range (where `function` gives NaN). A model without declared functions
-    // keeps the trait's default.
-    let fpt = t_param(fp_t, quote!(f64));
-    let function_param_gradient_fn = if fp_arms.is_empty() {
-        TokenStream::new()
-    } else {
-        quote! {
-            fn function_param_gradient(&self, k: usize, #fpt, y: &[f64], p: &[f64], grad: &mut [f64]) -> bool {
-                debug_assert_eq!(y.len(), #dim_l);
-                debug_assert_eq!(p.len(), #np_l);
-                debug_assert_eq!(grad.len(), #np_l);
-                match k {
-                    #(#fp_arms)*
-                    _ => false,
-                }
-            }
-        }
-    };
-    let (function_fn, function_gradient_fn, function_dual_fn) = if f_arms.is_empty() {
-        (
-            quote! {
-                fn function(&self, _k: usize, _t: f64, _y: &[f64], _p: &[f64]) -> f64 {
-                    f64::NAN
-                }
-            },
-            quote! {
-                fn function_gradient(&self, _k: usize, _t: f64, _y: &[f64], _p: &[f64], grad: &mut [f64]) -> f64 {
-                    grad.fill(f64::NAN);
-                    f64::NAN
-                }
-            },
-            quote! {
-                fn function_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
-                    &self, _k: usize, _t: D, _y: &[D], _p: &[D],
-                ) -> D {
-                    D::from(f64::NAN)
-                }
-            },
-        )
-    } else {
-        let (ft, fdt, fgt) = (
-            t_param(f_t, quote!(f64)),
-            t_param(fd_t, quote!(D)),
-            t_param(fg_t, quote!(f64)),
-        );
-        (
-            quote! {
-                fn function(&self, k: usize, #ft, y: &[f64], p: &[f64]) -> f64 {
-                    debug_assert_eq!(y.len(), #dim_l);
-                    debug_assert_eq!(p.len(), #np_l);
-                    match k {
-                        #(#f_arms)*
-                        _ => f64::NAN,
-                    }
-                }
-            },
-            quote! {
-                fn function_gradient(&self, k: usize, #fgt, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64 {
-                    debug_assert_eq!(y.len(), #dim_l);
-                    debug_assert_eq!(p.len(), #np_l);
-                    debug_assert_eq!(grad.len(), #dim_l);
-                    match k {
-                        #(#fg_arms)*
-                        _ => {
-                            grad.fill(f64::NAN);
-                            f64::NAN
-                        }
-                    }
-                }
-            },
-            quote! {
-                fn function_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
-                    &self, k: usize, #fdt, y: &[D], p: &[D],
-                ) -> D {
-                    debug_assert_eq!(y.len(), #dim_l);
-                    debug_assert_eq!(p.len(), #np_l);
-                    match k {
-                        #(#fd_arms)*
-                        _ => D::from(f64::NAN),
-                    }
-                }
-            },
-        )
-    };
-
-    let (rt, jt, bt, pt, ht, ut) = (
-        t_param(rhs_t, quote!(f64)),
-        t_param(jac_t, quote!(f64)),
-        t_param(both_t, quote!(f64)),
-        t_param(pjac_t, quote!(f64)),
-        t_param(h_t, quote!(f64)),
-        t_param(u_t, quote!(f64)),
-    );
-    let (rdt, hot, hdt) = (
-        t_param(rhs_dual_t, quote!(D)),
-        t_param(hopen_t, quote!(D)),
-        t_param(hdual_t, quote!(D)),
-    );
-    let audit_text = &audit.text;
-    let audit_latex = &audit.latex;
-    let rhs_ops = audit.rhs_ops.to_string();
-    let jac_ops = audit.jacobian_ops.to_string();
-    let (rhs_total, jac_total) = (audit.rhs_ops.total(), audit.jacobian_ops.total());
-    let type_doc = format!(" Generated by `hamiltonian!`: implements `Model` and `DualModel` for the registered model `{name}`.");
+    let type_item = e.type_item();
+    let audit_consts = e.audit_consts(audit);
+    // The function bodies are built once: `function_dual` shares the pass.
+    let arms = e.function_arms();
+    let model_impl = e.model_impl(&arms);
+    let dual_model_impl = e.dual_model_impl(&arms);
     let checks = super::checks::emit_checks(m, d);
-    let jacobian_times_fn = super::jacobian_product::emit(d);
-
     quote! {
-        #(#doc_attrs)*
-        #[doc = ""]
-        #[doc = #type_doc]
-        #[derive(Debug, Clone, Copy, Default)]
-        pub struct #ty;
+        #type_item
+        #audit_consts
+        #model_impl
+        #dual_model_impl
+        #checks
+    }
+}
 
-        impl #ty {
-            /// The derived equations (see `Model::audit_text`).
-            pub const AUDIT: &'static str = #audit_text;
-            /// The derived equations as LaTeX.
-            pub const AUDIT_LATEX: &'static str = #audit_latex;
-            /// Operation counts of the closed-loop right-hand side.
-            pub const RHS_OPS: &'static str = #rhs_ops;
-            /// Operation counts of the closed-loop Jacobian.
-            pub const JACOBIAN_OPS: &'static str = #jac_ops;
-            /// Total operations of the right-hand side.
-            pub const RHS_OP_TOTAL: usize = #rhs_total;
-            /// Total operations of the Jacobian.
-            pub const JACOBIAN_OP_TOTAL: usize = #jac_total;
+impl Emitter<'_, '_> {
+    fn body(
+        &self,
+        outputs: &[ExprId],
+        num: Num,
+        skip_zeros: bool,
+        write: &dyn Fn(usize) -> TokenStream,
+        sinks: &[Sink],
+    ) -> (TokenStream, bool) {
+        body(self.d, &self.reads, outputs, num, skip_zeros, write, sinks)
+    }
+
+    fn dy_sink(&self) -> Sink {
+        (quote!(dy), self.dim, 0..self.dim)
+    }
+
+    fn jac_flat(&self) -> Vec<ExprId> {
+        self.d.jacobian.iter().flatten().copied().collect()
+    }
+
+    /// The unit struct, with the model's doc comment.
+    fn type_item(&self) -> TokenStream {
+        let spec = self.m.spec;
+        let ty = &spec.type_name;
+        let name = &spec.name;
+        let doc_attrs = spec.doc.iter().map(|line| quote!(#[doc = #line]));
+        let type_doc = format!(" Generated by `hamiltonian!`: implements `Model` and `DualModel` for the registered model `{name}`.");
+        quote! {
+            #(#doc_attrs)*
+            #[doc = ""]
+            #[doc = #type_doc]
+            #[derive(Debug, Clone, Copy, Default)]
+            pub struct #ty;
         }
+    }
 
-        impl ::costate_runtime::Model for #ty {
+    /// The audit text, LaTeX and operation counts as associated constants.
+    fn audit_consts(&self, audit: &Audit) -> TokenStream {
+        let ty = &self.m.spec.type_name;
+        let audit_text = &audit.text;
+        let audit_latex = &audit.latex;
+        let rhs_ops = audit.rhs_ops.to_string();
+        let jac_ops = audit.jacobian_ops.to_string();
+        let (rhs_total, jac_total) = (audit.rhs_ops.total(), audit.jacobian_ops.total());
+        quote! {
+            impl #ty {
+                /// The derived equations (see `Model::audit_text`).
+                pub const AUDIT: &'static str = #audit_text;
+                /// The derived equations as LaTeX.
+                pub const AUDIT_LATEX: &'static str = #audit_latex;
+                /// Operation counts of the closed-loop right-hand side.
+                pub const RHS_OPS: &'static str = #rhs_ops;
+                /// Operation counts of the closed-loop Jacobian.
+                pub const JACOBIAN_OPS: &'static str = #jac_ops;
+                /// Total operations of the right-hand side.
+                pub const RHS_OP_TOTAL: usize = #rhs_total;
+                /// Total operations of the Jacobian.
+                pub const JACOBIAN_OP_TOTAL: usize = #jac_total;
+            }
+        }
+    }
+
+    /// `impl Model`: the static descriptions, then one method per item.
+    fn model_impl(&self, arms: &FunctionArms) -> TokenStream {
+        let ty = &self.m.spec.type_name;
+        let descriptions = self.descriptions();
+        let rhs_fn = self.rhs_fn();
+        let jacobian_fn = self.jacobian_fn();
+        let rhs_and_jacobian_fn = self.rhs_and_jacobian_fn();
+        let param_jacobian_fn = self.param_jacobian_fn();
+        let hamiltonian_fn = self.hamiltonian_fn();
+        let control_values_fn = self.control_values_fn();
+        let function_fn = self.function_fn(arms);
+        let function_gradient_fn = self.function_gradient_fn(arms);
+        let function_param_gradient_fn = self.function_param_gradient_fn(arms);
+        let jacobian_times_fn = super::jacobian_product::emit(self.d);
+        quote! {
+            impl ::costate_runtime::Model for #ty {
+                #descriptions
+                #rhs_fn
+                #jacobian_fn
+                #rhs_and_jacobian_fn
+                #param_jacobian_fn
+                #hamiltonian_fn
+                #control_values_fn
+                #function_fn
+                #function_gradient_fn
+                #function_param_gradient_fn
+                #jacobian_times_fn
+                fn audit_text(&self) -> Option<&'static str> { Some(Self::AUDIT) }
+                fn audit_latex(&self) -> Option<&'static str> { Some(Self::AUDIT_LATEX) }
+            }
+        }
+    }
+
+    /// Names, shapes, order and dimensions (`name` through `n_controls`).
+    fn descriptions(&self) -> TokenStream {
+        let (m, spec) = (self.m, self.m.spec);
+        let g = &self.d.lowered.g;
+        let l = &self.d.lowered;
+        let name = &spec.name;
+        let desc = description(&spec.doc);
+        let indep = &m.independent.text;
+        let states = m.states.iter().map(|s| {
+            let (n, c, sh) = (&s.name.text, &s.costate.text, shape_tokens(s.shape));
+            quote!(::costate_runtime::StateInfo { name: #n, costate: #c, shape: #sh })
+        });
+        let params = spec.decls.iter().filter_map(|decl| {
+            let (name, shape, kind) = match decl {
+                Decl::Param { name, shape } => {
+                    (name, shape, quote!(::costate_runtime::ParamKind::Constant))
+                }
+                Decl::Input { name, shape } => {
+                    (name, shape, quote!(::costate_runtime::ParamKind::Input))
+                }
+                _ => return None,
+            };
+            let (n, sh) = (&name.text, shape_tokens(*shape));
+            Some(quote!(::costate_runtime::ParamInfo { name: #n, shape: #sh, kind: #kind }))
+        });
+        let controls = m.controls.iter().map(|c| {
+            let (n, sh) = (&c.name.text, shape_tokens(c.shape));
+            quote!(::costate_runtime::ControlInfo { name: #n, shape: #sh })
+        });
+        let functions = m.functions.iter().map(|f| {
+            let n = &f.name.text;
+            let kind = match f.kind {
+                FunctionKind::Boundary => quote!(::costate_runtime::FunctionKind::Boundary),
+                FunctionKind::Switching => quote!(::costate_runtime::FunctionKind::Switching),
+            };
+            quote!(::costate_runtime::FunctionInfo { name: #n, kind: #kind })
+        });
+        let order: Vec<String> = l.y.iter().map(|&s| g.sym_name(s).to_string()).collect();
+        let param_order: Vec<String> = l.p.iter().map(|&s| g.sym_name(s).to_string()).collect();
+        let (dim_l, np_l, nu_l, nx_l) =
+            (lit(self.dim), lit(self.np), lit(self.nu), lit(self.dim / 2));
+        quote! {
             fn name(&self) -> &'static str { #name }
             fn description(&self) -> &'static str { #desc }
             fn independent(&self) -> &'static str { #indep }
@@ -482,20 +362,76 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
             fn n_states(&self) -> usize { #nx_l }
             fn n_params(&self) -> usize { #np_l }
             fn n_controls(&self) -> usize { #nu_l }
+        }
+    }
 
+    fn rhs_fn(&self) -> TokenStream {
+        let (b, t) = self.body(
+            &self.d.rhs,
+            Num::F64,
+            false,
+            &write_to(quote!(dy)),
+            std::slice::from_ref(&self.dy_sink()),
+        );
+        let rt = t_param(t, quote!(f64));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        quote! {
             fn rhs(&self, #rt, y: &[f64], p: &[f64], dy: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(dy.len(), #dim_l);
-                #rhs_body
+                #b
             }
+        }
+    }
+
+    fn jacobian_fn(&self) -> TokenStream {
+        let dim = self.dim;
+        let jac_sink: Sink = (quote!(jac), dim * dim, 0..dim * dim);
+        let (b, t) = self.body(
+            &self.jac_flat(),
+            Num::F64,
+            true,
+            &write_to(quote!(jac)),
+            std::slice::from_ref(&jac_sink),
+        );
+        let jt = t_param(t, quote!(f64));
+        let (dim_l, np_l, jac_len) = (lit(dim), lit(self.np), lit(dim * dim));
+        quote! {
             fn jacobian(&self, #jt, y: &[f64], p: &[f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(jac.len(), #jac_len);
                 jac.fill(0.0);
-                #jac_body
+                #b
             }
+        }
+    }
+
+    fn rhs_and_jacobian_fn(&self) -> TokenStream {
+        let dim = self.dim;
+        let both: Vec<ExprId> = self.d.rhs.iter().chain(&self.jac_flat()).copied().collect();
+        let (write_dy, write_jac) = (write_to(quote!(dy)), write_to(quote!(jac)));
+        let write_both = |i: usize| {
+            if i < dim {
+                write_dy(i)
+            } else {
+                write_jac(i - dim)
+            }
+        };
+        let (b, t) = self.body(
+            &both,
+            Num::F64,
+            true,
+            &write_both,
+            &[
+                self.dy_sink(),
+                (quote!(jac), dim * dim, dim..dim + dim * dim),
+            ],
+        );
+        let bt = t_param(t, quote!(f64));
+        let (dim_l, np_l, jac_len) = (lit(dim), lit(self.np), lit(dim * dim));
+        quote! {
             fn rhs_and_jacobian(&self, #bt, y: &[f64], p: &[f64], dy: &mut [f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
@@ -503,45 +439,245 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
                 debug_assert_eq!(jac.len(), #jac_len);
                 dy.fill(0.0);
                 jac.fill(0.0);
-                #both_body
+                #b
             }
+        }
+    }
+
+    fn param_jacobian_fn(&self) -> TokenStream {
+        let (dim, np) = (self.dim, self.np);
+        let pjac_flat: Vec<ExprId> = self.d.param_jacobian.iter().flatten().copied().collect();
+        let (b, t) = self.body(
+            &pjac_flat,
+            Num::F64,
+            true,
+            &write_to(quote!(jac)),
+            &[(quote!(jac), dim * np, 0..dim * np)],
+        );
+        let pt = t_param(t, quote!(f64));
+        let (dim_l, np_l, pjac_len) = (lit(dim), lit(np), lit(dim * np));
+        quote! {
             fn param_jacobian(&self, #pt, y: &[f64], p: &[f64], jac: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(jac.len(), #pjac_len);
                 jac.fill(0.0);
-                #pjac_body
+                #b
             }
+        }
+    }
+
+    fn hamiltonian_fn(&self) -> TokenStream {
+        let (b, t) = self.body(&[self.d.hamiltonian], Num::F64, false, &out0, &[]);
+        let ht = t_param(t, quote!(f64));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        quote! {
             fn hamiltonian(&self, #ht, y: &[f64], p: &[f64]) -> f64 {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 let mut out = [0.0_f64; 1];
-                #h_body
+                #b
                 out[0]
             }
+        }
+    }
+
+    fn control_values_fn(&self) -> TokenStream {
+        let nu = self.nu;
+        let laws: Vec<ExprId> = self.d.control_map.iter().map(|(_, e)| *e).collect();
+        let (b, t) = self.body(
+            &laws,
+            Num::F64,
+            false,
+            &write_to(quote!(u)),
+            &[(quote!(u), nu, 0..nu)],
+        );
+        let ut = t_param(t, quote!(f64));
+        let (dim_l, np_l, nu_l) = (lit(self.dim), lit(self.np), lit(nu));
+        quote! {
             fn control_values(&self, #ut, y: &[f64], p: &[f64], u: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(u.len(), #nu_l);
-                #u_body
+                #b
             }
-            #function_fn
-            #function_gradient_fn
-            #function_param_gradient_fn
-            #jacobian_times_fn
-            fn audit_text(&self) -> Option<&'static str> { Some(Self::AUDIT) }
-            fn audit_latex(&self) -> Option<&'static str> { Some(Self::AUDIT_LATEX) }
         }
+    }
 
-        impl ::costate_runtime::DualModel for #ty {
+    fn function_arms(&self) -> FunctionArms {
+        let (d, dim, np) = (self.d, self.dim, self.np);
+        let mut a = FunctionArms {
+            value: Vec::new(),
+            dual: Vec::new(),
+            gradient: Vec::new(),
+            param_gradient: Vec::new(),
+            value_t: false,
+            dual_t: false,
+            gradient_t: false,
+            param_gradient_t: false,
+        };
+        let write_grad = |i: usize| {
+            if i < dim {
+                let i = lit(i);
+                quote!(grad[#i])
+            } else {
+                quote!(dt[0])
+            }
+        };
+        let write_pgrad = write_to(quote!(grad));
+        for (k, (&f, grad)) in d.functions.iter().zip(&d.function_gradients).enumerate() {
+            let (b, ut) = self.body(
+                &d.function_param_gradients[k],
+                Num::F64,
+                true,
+                &write_pgrad,
+                &[(quote!(grad), np, 0..np)],
+            );
+            a.param_gradient_t |= ut;
+            let k = lit(k);
+            a.param_gradient
+                .push(quote!(#k => { grad.fill(0.0); #b true }));
+            let (b, ut) = self.body(&[f], Num::F64, false, &out0, &[]);
+            a.value_t |= ut;
+            a.value
+                .push(quote!(#k => { let mut out = [0.0_f64; 1]; #b out[0] }));
+            let (b, ut) = self.body(&[f], Num::Dual, false, &out0, &[]);
+            a.dual_t |= ut;
+            a.dual
+                .push(quote!(#k => { let mut out = [D::from(0.0); 1]; #b out[0] }));
+            let (b, ut) = self.body(
+                grad,
+                Num::F64,
+                true,
+                &write_grad,
+                &[(quote!(grad), dim, 0..dim)],
+            );
+            a.gradient_t |= ut;
+            a.gradient
+                .push(quote!(#k => { let mut dt = [0.0_f64; 1]; grad.fill(0.0); #b dt[0] }));
+        }
+        a
+    }
+
+    fn function_fn(&self, a: &FunctionArms) -> TokenStream {
+        if a.value.is_empty() {
+            return quote! {
+                fn function(&self, _k: usize, _t: f64, _y: &[f64], _p: &[f64]) -> f64 {
+                    f64::NAN
+                }
+            };
+        }
+        let ft = t_param(a.value_t, quote!(f64));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        let arms = &a.value;
+        quote! {
+            fn function(&self, k: usize, #ft, y: &[f64], p: &[f64]) -> f64 {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(p.len(), #np_l);
+                match k {
+                    #(#arms)*
+                    _ => f64::NAN,
+                }
+            }
+        }
+    }
+
+    fn function_gradient_fn(&self, a: &FunctionArms) -> TokenStream {
+        if a.gradient.is_empty() {
+            return quote! {
+                fn function_gradient(&self, _k: usize, _t: f64, _y: &[f64], _p: &[f64], grad: &mut [f64]) -> f64 {
+                    grad.fill(f64::NAN);
+                    f64::NAN
+                }
+            };
+        }
+        let fgt = t_param(a.gradient_t, quote!(f64));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        let arms = &a.gradient;
+        quote! {
+            fn function_gradient(&self, k: usize, #fgt, y: &[f64], p: &[f64], grad: &mut [f64]) -> f64 {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(p.len(), #np_l);
+                debug_assert_eq!(grad.len(), #dim_l);
+                match k {
+                    #(#arms)*
+                    _ => {
+                        grad.fill(f64::NAN);
+                        f64::NAN
+                    }
+                }
+            }
+        }
+    }
+
+    /// Exact for every declared function, so `true` except for an index out of
+    /// range (where `function` gives NaN). A model without declared functions
+    /// keeps the trait's default.
+    fn function_param_gradient_fn(&self, a: &FunctionArms) -> TokenStream {
+        if a.param_gradient.is_empty() {
+            return TokenStream::new();
+        }
+        let fpt = t_param(a.param_gradient_t, quote!(f64));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        let arms = &a.param_gradient;
+        quote! {
+            fn function_param_gradient(&self, k: usize, #fpt, y: &[f64], p: &[f64], grad: &mut [f64]) -> bool {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(p.len(), #np_l);
+                debug_assert_eq!(grad.len(), #np_l);
+                match k {
+                    #(#arms)*
+                    _ => false,
+                }
+            }
+        }
+    }
+
+    /// `impl DualModel`: the right-hand side, the open- and closed-loop
+    /// Hamiltonians and the functions over dual numbers.
+    fn dual_model_impl(&self, arms: &FunctionArms) -> TokenStream {
+        let ty = &self.m.spec.type_name;
+        let rhs_dual_fn = self.rhs_dual_fn();
+        let hamiltonian_open_loop_dual_fn = self.hamiltonian_open_loop_dual_fn();
+        let hamiltonian_dual_fn = self.hamiltonian_dual_fn();
+        let function_dual_fn = self.function_dual_fn(arms);
+        quote! {
+            impl ::costate_runtime::DualModel for #ty {
+                #rhs_dual_fn
+                #hamiltonian_open_loop_dual_fn
+                #hamiltonian_dual_fn
+                #function_dual_fn
+            }
+        }
+    }
+
+    fn rhs_dual_fn(&self) -> TokenStream {
+        let (b, t) = self.body(
+            &self.d.rhs,
+            Num::Dual,
+            false,
+            &write_to(quote!(dy)),
+            std::slice::from_ref(&self.dy_sink()),
+        );
+        let rdt = t_param(t, quote!(D));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        quote! {
             fn rhs_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
                 &self, #rdt, y: &[D], p: &[D], dy: &mut [D],
             ) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(dy.len(), #dim_l);
-                #rhs_dual_body
+                #b
             }
+        }
+    }
+
+    fn hamiltonian_open_loop_dual_fn(&self) -> TokenStream {
+        let (b, t) = self.body(&[self.d.lowered.h], Num::Dual, false, &out0, &[]);
+        let hot = t_param(t, quote!(D));
+        let (dim_l, np_l, nu_l) = (lit(self.dim), lit(self.np), lit(self.nu));
+        quote! {
             fn hamiltonian_open_loop_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
                 &self, #hot, y: &[D], p: &[D], u: &[D],
             ) -> D {
@@ -549,21 +685,53 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
                 debug_assert_eq!(p.len(), #np_l);
                 debug_assert_eq!(u.len(), #nu_l);
                 let mut out = [D::from(0.0); 1];
-                #hopen_body
+                #b
                 out[0]
             }
+        }
+    }
+
+    fn hamiltonian_dual_fn(&self) -> TokenStream {
+        let (b, t) = self.body(&[self.d.hamiltonian], Num::Dual, false, &out0, &[]);
+        let hdt = t_param(t, quote!(D));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        quote! {
             fn hamiltonian_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
                 &self, #hdt, y: &[D], p: &[D],
             ) -> D {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);
                 let mut out = [D::from(0.0); 1];
-                #hdual_body
+                #b
                 out[0]
             }
-            #function_dual_fn
         }
+    }
 
-        #checks
+    fn function_dual_fn(&self, a: &FunctionArms) -> TokenStream {
+        if a.dual.is_empty() {
+            return quote! {
+                fn function_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
+                    &self, _k: usize, _t: D, _y: &[D], _p: &[D],
+                ) -> D {
+                    D::from(f64::NAN)
+                }
+            };
+        }
+        let fdt = t_param(a.dual_t, quote!(D));
+        let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        let arms = &a.dual;
+        quote! {
+            fn function_dual<D: ::costate_runtime::num_dual::DualNum<Primitive = f64> + Copy>(
+                &self, k: usize, #fdt, y: &[D], p: &[D],
+            ) -> D {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(p.len(), #np_l);
+                match k {
+                    #(#arms)*
+                    _ => D::from(f64::NAN),
+                }
+            }
+        }
     }
 }
