@@ -4,8 +4,8 @@
 use crate::print::latex_name;
 use crate::{ExprId, OpCount, Program};
 
-use super::check::Checked;
 use super::derive::Derived;
+use super::validate::Checked;
 
 /// Audit strings and operation counts of a derived model.
 #[derive(Debug, Clone)]

@@ -4,8 +4,8 @@
 
 use crate::{ExprId, Sym};
 
-use super::check::Checked;
 use super::lower::{lower, Lowered};
+use super::validate::Checked;
 
 /// Everything the emitter and the audit need, as graph nodes.
 #[derive(Debug)]

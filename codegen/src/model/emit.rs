@@ -10,9 +10,9 @@ use quote::quote;
 use crate::{ExprId, Program, Sym};
 
 use super::audit::Audit;
-use super::check::Checked;
 use super::derive::Derived;
 use super::spec::{Decl, FunctionKind, Shape};
+use super::validate::Checked;
 
 fn lit(i: usize) -> Literal {
     Literal::usize_unsuffixed(i)
@@ -190,7 +190,7 @@ pub fn emit(m: &Checked, d: &Derived, audit: &Audit) -> TokenStream {
     let arms = e.function_arms();
     let model_impl = e.model_impl(&arms);
     let dual_model_impl = e.dual_model_impl(&arms);
-    let checks = super::checks::emit_checks(m, d);
+    let checks = super::generated_tests::emit_generated_tests(m, d);
     quote! {
         #type_item
         #audit_consts

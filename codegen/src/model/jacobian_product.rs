@@ -183,7 +183,7 @@ mod tests {
     use proc_macro2::{Ident, Span};
 
     use super::super::spec::*;
-    use super::super::{check, derive};
+    use super::super::{derive, validate};
 
     fn loc() -> Loc {
         Loc::at(Span::call_site())
@@ -239,7 +239,7 @@ mod tests {
             ],
             header_loc: loc(),
         };
-        let d = derive::derive(&check::check(&spec).unwrap());
+        let d = derive::derive(&validate::validate(&spec).unwrap());
         let code = super::emit(&d).to_string().replace(' ', "");
         // y = (x, v, lam_x, lam_v): x' = v, v' = -k x, lam_x' = k lam_v, lam_v' = -lam_x.
         assert!(code.contains("dsc[0]=sc[1];"), "{code}");

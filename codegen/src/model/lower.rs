@@ -7,8 +7,9 @@ use std::collections::HashMap;
 use crate::{ExprId, Graph, Sym, SymKind, Vec3};
 
 use super::builtins::Builtin;
-use super::check::{Checked, Role};
+use super::names::Role;
 use super::spec::{BinOp, Expr, Shape};
+use super::validate::Checked;
 
 /// The value of an expression: a scalar node or a triple of them.
 #[derive(Debug, Clone, Copy)]

@@ -1,35 +1,38 @@
 //! Model-level derivation and emission: from a model specification (built by the
 //! `hamiltonian!` parser) to canonical equations, closed-loop Jacobian, function
-//! gradients, generated checks and audit text.
+//! gradients, generated tests and audit text.
 //!
 //! The pipeline, one module per step:
 //!
 //! 1. [`parse`]: DSL tokens (from the macro, or text read at run time) to
 //!    [`spec`], the parsed model (every node keeps its source location);
-//! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
-//!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`);
+//! 2. [`validate`]: names, shapes, cycles, sample ranges, reported as
+//!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`,
+//!    the names both share in [`names`]);
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
 //! 4. [`derive`](mod@derive): `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
 //!    fixed, then the control laws substituted, then the closed-loop Jacobian
 //!    and parameter Jacobian, H with the law, function gradients;
 //! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
-//! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `checks`) the
-//!    `#[cfg(test)]` checks.
+//! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `generated_tests`)
+//!    the `#[cfg(test)]` module that runs the runtime's dual-number
+//!    verifications on the model.
 
 pub mod audit;
 pub mod builtins;
-pub mod check;
-mod checks;
 pub mod derive;
 mod display;
 pub mod emit;
 pub mod error;
+mod generated_tests;
 mod jacobian_product;
 pub mod lower;
+pub mod names;
 pub mod namespace;
 pub mod parse;
 mod shapes;
 pub mod spec;
+pub mod validate;
 
 #[cfg(test)]
 mod tests;
@@ -43,7 +46,7 @@ use proc_macro2::TokenStream;
 
 /// Checks, derives and emits a model: the whole of `hamiltonian!` after parsing.
 pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
-    let checked = check::check(spec)?;
+    let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
     Ok(emit::emit(&checked, &derived, &audit))
@@ -51,7 +54,7 @@ pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
 
 /// Checks and derives a model and returns its audit (for tools and timings).
 pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
-    let checked = check::check(spec)?;
+    let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
     Ok((derived, audit))

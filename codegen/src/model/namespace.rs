@@ -12,9 +12,9 @@ use std::collections::HashMap;
 
 use proc_macro2::Span;
 
-use super::check::{Entity, Role};
 use super::error::{suggest, ModelError};
 use super::lower::{self, Value};
+use super::names::{Entity, Role};
 use super::shapes::{Progress, ShapeChecker};
 use super::spec::{Expr, Loc, Shape};
 use crate::Graph;

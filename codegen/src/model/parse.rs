@@ -656,7 +656,7 @@ mod tests {
     /// and real exponents, unary minus, components, vector literals).
     #[test]
     fn every_function_lowers_to_its_meaning() {
-        use crate::model::{check, derive};
+        use crate::model::{derive, validate};
         let src = "model M = \"m\"; independent t; param k, n: vec3; input a; \
                    state r: vec3 -> mu, m -> lam; \
                    let w = cross(r, n) / norm(r) + [m, -m, 2]*k - r; \
@@ -666,7 +666,7 @@ mod tests {
                        + asin(m/2) + acos(m/2) + atan(m) + sinh(m) + cosh(m) + tanh(m) - -m \
                        + dot(f, r) + r[2]^-2 + sqrt(m)^3);";
         let parsed: Parsed = syn::parse_str(src).unwrap();
-        let checked = check::check(&parsed.0).unwrap();
+        let checked = validate::validate(&parsed.0).unwrap();
         let d = derive::derive(&checked);
         let g = &d.lowered.g;
         let (r, n, mu, f) = (

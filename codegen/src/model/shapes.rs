@@ -4,8 +4,8 @@
 use std::collections::HashMap;
 
 use super::builtins::{self, Builtin};
-use super::check::{undeclared, Entity, Role};
 use super::error::{suggest, ModelError};
+use super::names::{undeclared, Entity, Role};
 use super::spec::{BinOp, Expr, Loc, Name, Shape};
 
 /// A control as declared: name, optional shape annotation, law.

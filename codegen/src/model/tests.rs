@@ -95,7 +95,7 @@ fn not_a_maximizer() -> ModelSpec {
 #[test]
 fn controls_are_substituted_after_the_canonical_equations_are_formed() {
     let spec = not_a_maximizer();
-    let checked = check::check(&spec).unwrap();
+    let checked = validate::validate(&spec).unwrap();
     let d = derive::derive(&checked);
     let g = &d.lowered.g;
     let (x, lam, k, t) = (d.lowered.y[0], d.lowered.y[1], d.lowered.p[0], d.lowered.t);
@@ -148,7 +148,7 @@ fn audit_lists_equations_and_counts() {
 }
 
 fn messages(spec: &ModelSpec) -> Vec<String> {
-    match check::check(spec) {
+    match validate::validate(spec) {
         Ok(_) => Vec::new(),
         Err(e) => e.into_iter().map(|e| e.message).collect(),
     }

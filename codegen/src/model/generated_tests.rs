@@ -1,14 +1,14 @@
-//! The `#[cfg(test)]` module of generated checks: one test per check of
+//! The `#[cfg(test)]` module emitted with each model: one test per verification of
 //! `costate_runtime::check`, with the model's sample ranges.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use super::check::Checked;
 use super::derive::Derived;
+use super::validate::Checked;
 
 /// The `#[cfg(test)]` module of generated checks.
-pub(super) fn emit_checks(m: &Checked, d: &Derived) -> TokenStream {
+pub(super) fn emit_generated_tests(m: &Checked, d: &Derived) -> TokenStream {
     let spec = m.spec;
     let ty = &spec.type_name;
     let module = format_ident!("{}_checks", spec.name);

@@ -5,47 +5,10 @@
 
 use std::collections::HashMap;
 
-use super::error::{suggest, ModelError};
+use super::error::ModelError;
+use super::names::{undeclared, Entity, Role};
 use super::shapes::{ControlDecl, Progress, ShapeChecker};
 use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Shape};
-
-/// What a declared name is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    Independent,
-    Param,
-    Input,
-    State,
-    Costate,
-    Let,
-    Control,
-    Function,
-}
-
-impl Role {
-    fn describe(self) -> &'static str {
-        match self {
-            Role::Independent => "the independent variable",
-            Role::Param => "a parameter",
-            Role::Input => "a time-dependent input",
-            Role::State => "a state",
-            Role::Costate => "a costate",
-            Role::Let => "a `let` definition",
-            Role::Control => "a control",
-            Role::Function => "a boundary or switching function",
-        }
-    }
-}
-
-/// A declared name: its role, shape, where it was declared and its index in the
-/// list of its role (for a costate: the index of its state).
-#[derive(Debug, Clone)]
-pub struct Entity {
-    pub role: Role,
-    pub shape: Shape,
-    pub loc: Loc,
-    pub index: usize,
-}
 
 /// A state with its costate.
 #[derive(Debug, Clone)]
@@ -93,7 +56,7 @@ pub struct Checked<'a> {
 }
 
 /// Check a specification. All errors found are returned, not just the first.
-pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
+pub fn validate(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
     let mut errors = Vec::new();
     let mut names: HashMap<String, Entity> = HashMap::new();
     let mut independent: Option<(Name, Loc)> = None;
@@ -464,22 +427,6 @@ fn duplicate(name: &Name, role: Role, prev: &Entity) -> ModelError {
     };
     ModelError::new(name.loc, message)
         .note(prev.loc, format!("`{}` first declared here", name.text))
-}
-
-pub(super) fn undeclared(name: &Name, names: &HashMap<String, Entity>) -> ModelError {
-    let mut message = format!("cannot find `{}` in this model", name.text);
-    // Sorted, so that ties resolve the same way on every build.
-    let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
-    known.sort_unstable();
-    if let Some(s) = suggest(&name.text, known) {
-        message.push_str(&format!("; did you mean `{s}`?"));
-    } else {
-        message.push_str(&format!(
-            "; declare it, for example `param {0};`, `state {0} -> lam_{0};` or `let {0} = ...;`",
-            name.text
-        ));
-    }
-    ModelError::new(name.loc, message)
 }
 
 /// Value of a constant expression (numbers and arithmetic only).
