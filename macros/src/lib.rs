@@ -152,6 +152,12 @@ use proc_macro2::TokenTree;
 /// ranges: each is a compile error at the offending token saying how to fix it.
 #[proc_macro]
 pub fn hamiltonian(input: TokenStream) -> TokenStream {
+    // Parsing, every pass and dropping the parsed model recurse on the depth of
+    // the model's expressions: all of it runs on the deep stack.
+    costate_codegen::model::deep::with_deep_stack(|| expand(input))
+}
+
+fn expand(input: TokenStream) -> TokenStream {
     let started = std::time::Instant::now();
     let parsed = match syn::parse::<costate_codegen::model::parse::Parsed>(input) {
         Ok(p) => p.0,

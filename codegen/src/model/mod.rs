@@ -20,6 +20,7 @@
 
 pub mod audit;
 pub mod builtins;
+pub mod deep;
 pub mod derive;
 mod display;
 pub mod emit;
@@ -45,7 +46,12 @@ pub use spec::ModelSpec;
 use proc_macro2::TokenStream;
 
 /// Checks, derives and emits a model: the whole of `hamiltonian!` after parsing.
+/// Runs on a deep stack ([`deep`]).
 pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
+    deep::with_deep_stack(|| expand_here(spec))
+}
+
+fn expand_here(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
     let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
@@ -53,7 +59,12 @@ pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
 }
 
 /// Checks and derives a model and returns its audit (for tools and timings).
+/// Runs on a deep stack ([`deep`]).
 pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
+    deep::with_deep_stack(|| derive_audit_here(spec))
+}
+
+fn derive_audit_here(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
     let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);

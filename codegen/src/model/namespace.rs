@@ -65,8 +65,13 @@ impl Namespace {
         v
     }
 
-    /// The shape of `e`, or every mistake in it.
+    /// The shape of `e`, or every mistake in it. Runs on a deep stack
+    /// ([`super::deep`]).
     pub fn check(&self, e: &Expr) -> Result<Shape, Vec<ModelError>> {
+        super::deep::with_deep_stack(|| self.check_here(e))
+    }
+
+    fn check_here(&self, e: &Expr) -> Result<Shape, Vec<ModelError>> {
         let mut errors = Vec::new();
         self.undeclared(e, &mut errors);
         if !errors.is_empty() {
@@ -122,7 +127,8 @@ impl Namespace {
 }
 
 /// Lowers a [checked](Namespace::check) expression; `env` gives every name's
-/// value (scalar or vector of graph nodes).
+/// value (scalar or vector of graph nodes). Runs on a deep stack
+/// ([`super::deep`]).
 pub fn lower_expr(g: &mut Graph, env: &HashMap<String, Value>, e: &Expr) -> Value {
-    lower::lower_free(g, env, e)
+    super::deep::with_deep_stack(|| lower::lower_free(g, env, e))
 }

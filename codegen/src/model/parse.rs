@@ -7,6 +7,7 @@
 //! which tokenizes with `proc_macro2`'s fallback lexer so that errors carry a
 //! line and column inside the text.
 
+use super::deep::{MAX_EXPRESSION_NODES, MAX_NESTING};
 use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Sample, Shape};
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
@@ -294,8 +295,68 @@ fn equals(input: ParseStream, after: &Ident) -> syn::Result<()> {
         .map_err(|e| syn::Error::new(e.span(), format!("expected `=` after `{after}`")))
 }
 
-/// `expr := term (("+" | "-") term)*`
+thread_local! {
+    /// Nesting depth of the expression being parsed, and how many nodes it has
+    /// so far (see [`super::deep`]).
+    static NESTING: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    static NODES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// One more level of nesting, released on drop; an error past [`MAX_NESTING`].
+struct Nested;
+
+impl Nested {
+    fn enter(input: ParseStream) -> syn::Result<Nested> {
+        let depth = NESTING.with(|n| {
+            n.set(n.get() + 1);
+            n.get()
+        });
+        // Constructed before the check so that drop undoes the increment.
+        let guard = Nested;
+        if depth > MAX_NESTING {
+            return Err(syn::Error::new(
+                input.span(),
+                format!("this expression nests deeper than {MAX_NESTING} levels (parentheses, calls, unary minus, powers): name inner parts with `let`"),
+            ));
+        }
+        Ok(guard)
+    }
+}
+
+impl Drop for Nested {
+    fn drop(&mut self) {
+        NESTING.with(|n| n.set(n.get().saturating_sub(1)));
+    }
+}
+
+/// Counts one node of the expression being parsed; an error past
+/// [`MAX_EXPRESSION_NODES`].
+fn count_node(span: Span) -> syn::Result<()> {
+    let nodes = NODES.with(|n| {
+        n.set(n.get() + 1);
+        n.get()
+    });
+    if nodes > MAX_EXPRESSION_NODES {
+        return Err(syn::Error::new(
+            span,
+            format!("this expression has more than {MAX_EXPRESSION_NODES} terms, names and numbers: split it into `let` definitions"),
+        ));
+    }
+    Ok(())
+}
+
+/// A whole expression (the value of a declaration, an end of a sample range):
+/// the node count starts again from zero.
 fn expr(input: ParseStream) -> syn::Result<Expr> {
+    NODES.with(|n| n.set(0));
+    let e = super::deep::with_deep_stack(|| sub_expr(input));
+    NODES.with(|n| n.set(0));
+    e
+}
+
+/// `expr := term (("+" | "-") term)*`
+fn sub_expr(input: ParseStream) -> syn::Result<Expr> {
+    let _nested = Nested::enter(input)?;
     let mut lhs = term(input)?;
     loop {
         let (op, span) = if input.peek(Token![+]) {
@@ -305,6 +366,7 @@ fn expr(input: ParseStream) -> syn::Result<Expr> {
         } else {
             return Ok(lhs);
         };
+        count_node(span)?;
         let rhs = term(input)?;
         lhs = binary(op, lhs, rhs, span);
     }
@@ -327,6 +389,7 @@ fn term(input: ParseStream) -> syn::Result<Expr> {
                 "`**` is not an operator: write powers with `^`, e.g. `r^2`",
             ));
         }
+        count_node(span)?;
         let rhs = unary(input)?;
         lhs = binary(op, lhs, rhs, span);
     }
@@ -335,7 +398,9 @@ fn term(input: ParseStream) -> syn::Result<Expr> {
 /// `unary := "-" unary | power` (so `-x^2` is `-(x^2)`, as in the papers)
 fn unary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(Token![-]) {
+        let _nested = Nested::enter(input)?;
         let minus = input.parse::<Token![-]>()?;
+        count_node(minus.span)?;
         let arg = unary(input)?;
         let loc = Loc::at(minus.span).to(arg.loc());
         return Ok(Expr::Neg {
@@ -350,7 +415,9 @@ fn unary(input: ParseStream) -> syn::Result<Expr> {
 fn power(input: ParseStream) -> syn::Result<Expr> {
     let base = postfix(input)?;
     if input.peek(Token![^]) {
+        let _nested = Nested::enter(input)?;
         let caret = input.parse::<Token![^]>()?;
+        count_node(caret.span)?;
         let exponent = unary(input)?;
         return Ok(binary(BinOp::Pow, base, exponent, caret.span));
     }
@@ -390,6 +457,7 @@ fn postfix(input: ParseStream) -> syn::Result<Expr> {
                 "a component index must be the literal 0, 1 or 2",
             )
         })?;
+        count_node(lit.span())?;
         let loc = e.loc().to(Loc::at(brackets.span.close()));
         e = Expr::Index {
             base: Box::new(e),
@@ -422,6 +490,7 @@ fn number(digits: &str, suffix: &str, span: Span, integer: bool) -> syn::Result<
 }
 
 fn primary(input: ParseStream) -> syn::Result<Expr> {
+    count_node(input.span())?;
     if input.peek(LitInt) {
         let lit: LitInt = input.parse()?;
         return number(lit.base10_digits(), lit.suffix(), lit.span(), true);
@@ -433,7 +502,7 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(syn::token::Paren) {
         let content;
         parenthesized!(content in input);
-        let e = expr(&content)?;
+        let e = sub_expr(&content)?;
         if !content.is_empty() {
             return Err(content.error("expected `)`: an operator is missing or misplaced"));
         }
@@ -477,7 +546,7 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
 fn list(content: ParseStream) -> syn::Result<Vec<Expr>> {
     let mut items = Vec::new();
     while !content.is_empty() {
-        items.push(expr(content)?);
+        items.push(sub_expr(content)?);
         if content.is_empty() {
             break;
         }
@@ -527,7 +596,15 @@ pub fn line_column(span: Span) -> (usize, usize) {
 /// Parses `text` as one DSL expression (`v - sqrt(gm/r)`, `norm(r) - r_target`).
 /// Text that Rust's lexer cannot tokenize (an unclosed parenthesis, a stray
 /// quote) is an error at line 1, column 0.
+///
+/// Runs on a deep stack ([`super::deep`]); nesting past
+/// [`MAX_NESTING`] or more than [`MAX_EXPRESSION_NODES`] nodes is an error at
+/// the token where the limit is reached.
 pub fn parse_expr_str(text: &str) -> Result<Expr, TextError> {
+    super::deep::with_deep_stack(|| parse_expr_here(text))
+}
+
+fn parse_expr_here(text: &str) -> Result<Expr, TextError> {
     let tokens: proc_macro2::TokenStream = text.parse().map_err(|e: proc_macro2::LexError| {
         let (line, column) = line_column(e.span());
         TextError {
@@ -633,6 +710,40 @@ mod tests {
                 "sample"
             ]
         );
+    }
+
+    /// Deep and long expressions parse on an ordinary test thread's stack (the
+    /// parser switches to a deep one), and past the limits the error is located.
+    #[test]
+    fn deep_and_long_expressions_parse_or_fail_at_a_located_limit() {
+        use super::{parse_expr_str, MAX_EXPRESSION_NODES, MAX_NESTING};
+        let parens = format!("{}x{}", "(".repeat(5000), ")".repeat(5000));
+        assert_eq!(parse_expr_str(&parens).unwrap().to_string(), "x");
+        let sines = format!("{}x{}", "sin(".repeat(5000), ")".repeat(5000));
+        let e = super::super::deep::with_deep_stack(|| {
+            parse_expr_str(&sines).map(|e| e.to_string().len())
+        });
+        assert_eq!(e.unwrap(), 5000 * 5 + 1);
+        let sum = vec!["x"; 20_000].join(" + ");
+        let e = parse_expr_str(&sum).unwrap();
+        super::super::deep::with_deep_stack(|| assert_eq!(e.to_string().len(), sum.len()));
+        let minus = format!("{}x", "-".repeat(5000));
+        assert!(parse_expr_str(&minus).is_ok());
+
+        let too_deep = format!(
+            "{}x{}",
+            "(".repeat(MAX_NESTING + 1),
+            ")".repeat(MAX_NESTING + 1)
+        );
+        let err = parse_expr_str(&too_deep).unwrap_err();
+        assert!(err.message.contains("nests deeper than"), "{err}");
+        assert_eq!((err.line, err.column), (1, MAX_NESTING));
+        let too_long = vec!["x"; MAX_EXPRESSION_NODES].join("\n+ ");
+        let err = parse_expr_str(&too_long).unwrap_err();
+        assert!(err.message.contains("more than"), "{err}");
+        assert_eq!(err.line, MAX_EXPRESSION_NODES / 2 + 1, "{err}");
+        // The limit counts per expression: a short one after a failed one parses.
+        assert!(parse_expr_str("a + b").is_ok());
     }
 
     #[test]
