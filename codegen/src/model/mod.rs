@@ -20,6 +20,7 @@
 
 pub mod audit;
 pub mod builtins;
+mod constants;
 pub mod deep;
 pub mod derive;
 mod display;

@@ -191,6 +191,12 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
             loop {
                 let ident = declared_name(input, "state (`state r -> lam_r;`)")?;
                 let shape = optional_shape(input)?.map_or(Shape::Scalar, |(s, _)| s);
+                if input.peek(Token![=>]) {
+                    return Err(syn::Error::new(
+                        input.span(),
+                        format!("`=>` is not supported in a `state` line: the costate arrow is `->`, write `state {ident} -> lam_{ident};`"),
+                    ));
+                }
                 let costate = if input.peek(Token![->]) {
                     input.parse::<Token![->]>()?;
                     let c: Ident = input.parse().map_err(|e| {
@@ -364,12 +370,40 @@ fn sub_expr(input: ParseStream) -> syn::Result<Expr> {
         } else if input.peek(Token![-]) && !input.peek(Token![->]) {
             (BinOp::Sub, input.parse::<Token![-]>()?.span)
         } else {
+            unsupported_operator(input)?;
             return Ok(lhs);
         };
         count_node(span)?;
         let rhs = term(input)?;
         lhs = binary(op, lhs, rhs, span);
     }
+}
+
+/// Comparisons and logical operators after an operand: the DSL has no booleans.
+fn unsupported_operator(input: ParseStream) -> syn::Result<()> {
+    let op = if input.peek(Token![==]) {
+        "=="
+    } else if input.peek(Token![!=]) {
+        "!="
+    } else if input.peek(Token![<=]) {
+        "<="
+    } else if input.peek(Token![>=]) {
+        ">="
+    } else if input.peek(Token![&&]) {
+        "&&"
+    } else if input.peek(Token![||]) {
+        "||"
+    } else if input.peek(Token![<]) && !input.peek(Token![<-]) {
+        "<"
+    } else if input.peek(Token![>]) {
+        ">"
+    } else {
+        return Ok(());
+    };
+    Err(syn::Error::new(
+        input.span(),
+        format!("comparisons and logical operators (`{op}`) are not supported: the DSL has no booleans; for a switch write `sign(a - b)`, `max(a, b)`, `min(a, b)` or `abs(x)`, and declare the switching function with `switching s = ...;`"),
+    ))
 }
 
 /// `term := unary (("*" | "/") unary)*`
@@ -436,7 +470,13 @@ fn binary(op: BinOp, lhs: Expr, rhs: Expr, span: Span) -> Expr {
 /// `postfix := primary ("[" integer "]")*`
 fn postfix(input: ParseStream) -> syn::Result<Expr> {
     let mut e = primary(input)?;
-    while input.peek(syn::token::Bracket) {
+    loop {
+        if input.peek(Token![.]) && !input.peek(Token![..]) {
+            return Err(method_call(input));
+        }
+        if !input.peek(syn::token::Bracket) {
+            break;
+        }
         let content;
         let brackets = bracketed!(content in input);
         let lit: LitInt = content.parse().map_err(|err| {
@@ -467,6 +507,24 @@ fn postfix(input: ParseStream) -> syn::Result<Expr> {
         };
     }
     Ok(e)
+}
+
+/// `x.sqrt()`, `r.norm()`, `v.0`: the DSL has functions, not methods.
+fn method_call(input: ParseStream) -> syn::Error {
+    let span = input.span();
+    let fork = input.fork();
+    let _ = fork.parse::<Token![.]>();
+    let method = fork.parse::<Ident>().ok().map(|i| i.to_string());
+    let message = match method.as_deref() {
+        Some(m) if super::builtins::Builtin::lookup(m).is_some() => format!(
+            "method calls such as `x.{m}()` are not supported: call the function, `{m}(x)`"
+        ),
+        Some(m) => format!(
+            "method calls and fields (`.{m}`) are not supported: call a function such as `sqrt(x)` or take a component with `v[0]`"
+        ),
+        None => "`.` is not supported after an operand: call a function such as `sqrt(x)` or take a component with `v[0]`".to_string(),
+    };
+    syn::Error::new(span, message)
 }
 
 fn number(digits: &str, suffix: &str, span: Span, integer: bool) -> syn::Result<Expr> {
@@ -536,6 +594,22 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
             });
         }
         return Ok(Expr::Name(name(&ident)));
+    }
+    if input.peek(Token![|]) || input.peek(Token![||]) {
+        return Err(input.error(
+            "closures (`|x| ...`) are not supported: name the expression with `let` and use the name",
+        ));
+    }
+    if let Some((keyword, _)) = input.cursor().ident() {
+        let advice = match keyword.to_string().as_str() {
+            "if" | "else" | "match" => "the DSL has no branches: a Hamiltonian is one expression; for a switch write `sign(s)`, `max(a, b)`, `min(a, b)` or `abs(x)`, and declare the switching function with `switching s = ...;`",
+            "let" => "`let` is a declaration of its own (`let p = ...;`), not part of an expression",
+            _ => "write an expression of numbers, names, operators and the DSL's functions",
+        };
+        return Err(syn::Error::new(
+            keyword.span(),
+            format!("`{keyword}` is not supported in an expression: {advice}"),
+        ));
     }
     Err(input.error(
         "expected an expression: a number, a name, a call such as `sqrt(x)`, a parenthesised expression or a vector `[a, b, c]`",

@@ -5,6 +5,7 @@
 
 use std::collections::HashMap;
 
+use super::constants::check_constants;
 use super::error::ModelError;
 use super::names::{undeclared, Entity, Role};
 use super::shapes::{ControlDecl, Progress, ShapeChecker};
@@ -304,6 +305,22 @@ pub fn validate(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
         .map(|p| shape_of(*p))
         .collect();
 
+    for value in lets
+        .iter()
+        .map(|(_, v)| *v)
+        .chain(controls.iter().map(|(_, _, v)| *v))
+        .chain(std::iter::once(hamiltonian))
+        .chain(functions.iter().map(|f| f.value))
+    {
+        check_constants(value, &mut errors);
+    }
+    if errors.is_empty() && !mentions_costate(hamiltonian, &lets, &names) {
+        errors.push(ModelError::new(
+            hamiltonian.loc(),
+            "the Hamiltonian contains no costate, so the state equations `x' = dH/dlam` are all zero: write it as `lam_x*(rate of x) + ...`, each costate times its state's rate (through `let`s if you like)",
+        ));
+    }
+
     let mut samples = HashMap::new();
     for s in sample_decls {
         let Some(entity) = names.get(&s.name.text) else {
@@ -465,4 +482,33 @@ fn constant(e: &Expr, names: &HashMap<String, Entity>) -> Result<f64, ModelError
             ))
         }
     })
+}
+
+/// Whether `h`, with the `let`s it uses expanded (the controls are held
+/// fixed, as in the canonical equations), names a costate.
+fn mentions_costate(h: &Expr, lets: &[(Name, &Expr)], names: &HashMap<String, Entity>) -> bool {
+    let mut seen = std::collections::HashSet::new();
+    let mut stack = vec![h];
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Number { .. } => {}
+            Expr::Name(n) => match names.get(&n.text) {
+                Some(entity) if entity.role == Role::Costate => return true,
+                Some(entity) if entity.role == Role::Let && seen.insert(entity.index) => {
+                    if let Some((_, value)) = lets.get(entity.index) {
+                        stack.push(value);
+                    }
+                }
+                _ => {}
+            },
+            Expr::Neg { arg, .. } => stack.push(arg),
+            Expr::Binary { lhs, rhs, .. } => {
+                stack.push(rhs);
+                stack.push(lhs);
+            }
+            Expr::Call { args, .. } | Expr::Vector { items: args, .. } => stack.extend(args.iter()),
+            Expr::Index { base, .. } => stack.push(base),
+        }
+    }
+    false
 }

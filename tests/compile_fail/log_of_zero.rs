@@ -1,0 +1,10 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Bad = "bad";
+    independent t;
+    state x -> lam_x;
+    hamiltonian = lam_x * (x + ln(0));
+}
+
+fn main() {}
