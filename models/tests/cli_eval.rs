@@ -278,3 +278,34 @@ fn audit_prints_the_derived_equations() {
         "unknown model 'nonesuch'",
     );
 }
+
+/// What the program reads and what it echoes are bounded: a megabyte-long
+/// unknown key or model name gives a one-line message, and an endless input
+/// stops at the size limit.
+#[test]
+fn huge_or_endless_input_gives_a_short_error() {
+    let key = "k".repeat(1 << 20);
+    let point = format!(r#"{{"t": 0, "{key}": 1}}"#);
+    let out = eval_stdin("polar_mass", &point);
+    assert_fails(&out, "unknown key 'kkkk");
+    assert!(
+        out.stderr.len() < 400,
+        "{} bytes of message",
+        out.stderr.len()
+    );
+
+    // One argument is at most 128 KiB on Linux.
+    let name = "k".repeat(100_000);
+    let out = costate(&["eval", &name, "--point", "-"], Some("{}"));
+    assert_fails(&out, "unknown model 'kkkk");
+    assert!(
+        out.stderr.len() < 2000,
+        "{} bytes of message",
+        out.stderr.len()
+    );
+
+    if std::path::Path::new("/dev/zero").exists() {
+        let out = costate(&["eval", "polar_mass", "--point", "/dev/zero"], None);
+        assert_fails(&out, "larger than 4194304 bytes");
+    }
+}

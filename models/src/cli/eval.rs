@@ -82,19 +82,46 @@ fn source_name(path: &str) -> String {
     if path == "-" {
         "standard input".to_string()
     } else {
-        format!("'{path}'")
+        quoted(path)
     }
 }
 
 fn read_point(path: &str) -> Result<String, CliError> {
-    let mut text = String::new();
+    read_input(path, MAX_POINT_BYTES)
+}
+
+/// Largest point file `costate eval` reads: a point of the largest model is a
+/// few kilobytes (4 MiB leaves room for any formatting), and an unbounded read of `/dev/zero` would never end.
+pub const MAX_POINT_BYTES: u64 = 1 << 22;
+
+/// Reads the file `path` (`-`: standard input) as UTF-8, stopping with an
+/// error past `limit` bytes instead of reading an endless or huge input.
+pub fn read_input(path: &str, limit: u64) -> Result<String, CliError> {
+    let mut bytes = Vec::new();
     let result = if path == "-" {
-        std::io::stdin().read_to_string(&mut text).map(|_| ())
+        std::io::stdin().take(limit + 1).read_to_end(&mut bytes)
     } else {
-        std::fs::File::open(path).and_then(|mut f| f.read_to_string(&mut text).map(|_| ()))
+        std::fs::File::open(path).and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
     };
     result.map_err(|e| CliError::new(format!("cannot read {}: {e}", source_name(path))))?;
-    Ok(text)
+    if bytes.len() as u64 > limit {
+        return Err(CliError::new(format!(
+            "{} is larger than {limit} bytes; stopped reading",
+            source_name(path)
+        )));
+    }
+    String::from_utf8(bytes)
+        .map_err(|e| CliError::new(format!("{} is not UTF-8 text: {e}", source_name(path))))
+}
+
+/// `text` for an error message, quoted, shortened past 60 characters so that
+/// a megabyte-long key gives a one-line message.
+pub fn quoted(text: &str) -> String {
+    const SHOWN: usize = 60;
+    match text.char_indices().nth(SHOWN) {
+        None => format!("'{text}'"),
+        Some((end, _)) => format!("'{}...' ({} bytes)", &text[..end], text.len()),
+    }
 }
 
 /// Parse the text of a point. Unlike `serde_json::from_str::<Value>`, a key
@@ -155,7 +182,10 @@ mod strict {
             while let Some(key) = map.next_key::<String>()? {
                 let Strict(value) = map.next_value()?;
                 if out.insert(key.clone(), value).is_some() {
-                    return Err(A::Error::custom(format!("key '{key}' appears twice")));
+                    return Err(A::Error::custom(format!(
+                        "key {} appears twice",
+                        super::quoted(&key)
+                    )));
                 }
             }
             Ok(Value::Object(out))
@@ -186,7 +216,8 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
             }
             k => {
                 return Err(CliError::new(format!(
-                    "unknown key '{k}' in the point (expected t, state, costate, params)"
+                    "unknown key {} in the point (expected t, state, costate, params)",
+                    quoted(k)
                 )))
             }
         }
@@ -333,11 +364,12 @@ fn fill(
                 .iter()
                 .find(|(other, slots)| *other != section && slots.iter().any(|s| s.name == key));
             let hint = match home {
-                Some((other, _)) => format!("; '{key}' belongs under \"{other}\""),
+                Some((other, _)) => format!("; {} belongs under \"{other}\"", quoted(key)),
                 None => String::new(),
             };
             return Err(CliError::new(format!(
-                "{section}: unknown name '{key}' for model {} (expected {}){hint}",
+                "{section}: unknown name {} for model {} (expected {}){hint}",
+                quoted(key),
                 model.name(),
                 names()
             )));
@@ -406,7 +438,7 @@ fn kind(value: &Value) -> String {
         Value::Null => "null".to_string(),
         Value::Bool(b) => format!("the boolean {b}"),
         Value::Number(x) => format!("the number {x}"),
-        Value::String(s) => format!("the string {s:?}"),
+        Value::String(s) => format!("the string {}", quoted(s)),
         Value::Array(a) => format!("an array of {} elements", a.len()),
         Value::Object(_) => "an object".to_string(),
     }

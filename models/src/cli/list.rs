@@ -55,7 +55,8 @@ pub fn find(name: &str) -> Result<&'static dyn Model, CliError> {
     registry::find(name).ok_or_else(|| {
         let known: Vec<&str> = registry::models().iter().map(|m| m.name()).collect();
         CliError::new(format!(
-            "unknown model '{name}' (known models: {}; see `costate list`)",
+            "unknown model {} (known models: {}; see `costate list`)",
+            super::eval::quoted(name),
             if known.is_empty() {
                 "none".to_string()
             } else {
