@@ -244,6 +244,7 @@ impl Emitter<'_, '_> {
         let rhs_ops = audit.rhs_ops.to_string();
         let jac_ops = audit.jacobian_ops.to_string();
         let (rhs_total, jac_total) = (audit.rhs_ops.total(), audit.jacobian_ops.total());
+        let ranges = self.sample_ranges();
         quote! {
             impl #ty {
                 /// The derived equations (see `Model::audit_text`).
@@ -258,8 +259,33 @@ impl Emitter<'_, '_> {
                 pub const RHS_OP_TOTAL: usize = #rhs_total;
                 /// Total operations of the Jacobian.
                 pub const JACOBIAN_OP_TOTAL: usize = #jac_total;
+                /// Where the model is meant to be evaluated, by declared name
+                /// (`name`, low, high), for tools that sample it (`costate
+                /// verify`): the `sample` ranges, and the defaults of the
+                /// generated tests (0.5..1.5, the independent variable 0..1)
+                /// for names without one.
+                pub const SAMPLE_RANGES: &'static [(&'static str, f64, f64)] = &[#(#ranges),*];
             }
         }
+    }
+
+    /// `(name, low, high)` for the independent variable, each state, costate,
+    /// parameter and input.
+    fn sample_ranges(&self) -> Vec<TokenStream> {
+        let m = self.m;
+        let range = |name: &str, default: (f64, f64)| {
+            let (lo, hi) = m.samples.get(name).copied().unwrap_or(default);
+            quote!((#name, #lo, #hi))
+        };
+        let mut out = vec![range(&m.independent.text, (0.0, 1.0))];
+        for s in &m.states {
+            out.push(range(&s.name.text, (0.5, 1.5)));
+            out.push(range(&s.costate.text, (0.5, 1.5)));
+        }
+        for (name, _) in m.params.iter().chain(&m.inputs) {
+            out.push(range(&name.text, (0.5, 1.5)));
+        }
+        out
     }
 
     /// `impl Model`: the static descriptions, then one method per item.

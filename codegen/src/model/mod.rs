@@ -34,6 +34,7 @@ pub mod namespace;
 pub mod parse;
 mod shapes;
 pub mod spec;
+pub mod transcription;
 pub mod validate;
 
 #[cfg(test)]
