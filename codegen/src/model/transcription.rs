@@ -43,9 +43,24 @@ pub struct Statement {
     /// Where the statement starts (1-based line, 0-based column).
     pub line: usize,
     pub column: usize,
+    /// Where the expression after `=` starts: the spans inside `value` count
+    /// lines and columns from there (see [`Statement::locate`]).
+    pub value_line: usize,
+    pub value_column: usize,
 }
 
 impl Statement {
+    /// Line (1-based) and column (0-based) in the file of a span inside
+    /// `value` (an error of [`super::namespace::Namespace::check`]).
+    pub fn locate(&self, span: proc_macro2::Span) -> (usize, usize) {
+        let (line, column) = super::parse::line_column(span);
+        if line <= 1 {
+            (self.value_line, self.value_column + column)
+        } else {
+            (self.value_line + line - 1, column)
+        }
+    }
+
     /// `(B1) mu'`, `H`, `let f`: how reports name the statement.
     pub fn title(&self) -> String {
         let lhs = match &self.target {
@@ -233,6 +248,8 @@ fn statement(chars: &[char], at: &[Pos], from: usize, to: usize) -> Result<State
         value,
         line: start.line,
         column: start.column,
+        value_line: origin.line,
+        value_column: origin.column,
     })
 }
 

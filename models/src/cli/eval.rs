@@ -199,6 +199,46 @@ mod strict {
 /// the model itself is not finite (for example `r = 0`) is an error too, since
 /// JSON has no representation for it.
 pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError> {
+    let (t, y, p) = point_values(model, point)?;
+    let independent = model.independent();
+    let dim = model.dim();
+    let mut rhs = vec![0.0; dim];
+    let mut jac = vec![0.0; dim * dim];
+    model.rhs_and_jacobian(t, &y, &p, &mut rhs, &mut jac);
+    let hamiltonian = model.hamiltonian(t, &y, &p);
+
+    let order = model.order();
+    if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
+        return Err(not_finite(
+            model,
+            format!("rhs[{i}] (d {}/d {independent})", order[i]),
+        ));
+    }
+    if let Some(k) = jac.iter().position(|v| !v.is_finite()) {
+        let (i, j) = (k / dim, k % dim);
+        return Err(not_finite(
+            model,
+            format!("jacobian[{i}][{j}] (d rhs[{i}] / d {})", order[j]),
+        ));
+    }
+    if !hamiltonian.is_finite() {
+        return Err(not_finite(model, "the Hamiltonian".to_string()));
+    }
+    Ok(Evaluation {
+        model: model.name().to_string(),
+        order: order.iter().map(|s| s.to_string()).collect(),
+        rhs,
+        jacobian: jac.chunks(dim).map(<[f64]>::to_vec).collect(),
+        hamiltonian,
+    })
+}
+
+/// The independent variable, `y` and `p` of a point in `costate eval`'s
+/// format (every declared name exactly once, nothing else).
+pub fn point_values(
+    model: &dyn Model,
+    point: &Value,
+) -> Result<(f64, Vec<f64>, Vec<f64>), CliError> {
     let point = point.as_object().ok_or_else(|| {
         CliError::new("the point must be a JSON object with keys t, state, costate, params")
     })?;
@@ -255,39 +295,8 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
     fill(model, point, "state", &sections, &mut y)?;
     fill(model, point, "costate", &sections, &mut y)?;
     fill(model, point, "params", &sections, &mut p)?;
-
-    let dim = model.dim();
-    let mut rhs = vec![0.0; dim];
-    let mut jac = vec![0.0; dim * dim];
-    model.rhs_and_jacobian(t, &y, &p, &mut rhs, &mut jac);
-    let hamiltonian = model.hamiltonian(t, &y, &p);
-
-    let order = model.order();
-    if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
-        return Err(not_finite(
-            model,
-            format!("rhs[{i}] (d {}/d {independent})", order[i]),
-        ));
-    }
-    if let Some(k) = jac.iter().position(|v| !v.is_finite()) {
-        let (i, j) = (k / dim, k % dim);
-        return Err(not_finite(
-            model,
-            format!("jacobian[{i}][{j}] (d rhs[{i}] / d {})", order[j]),
-        ));
-    }
-    if !hamiltonian.is_finite() {
-        return Err(not_finite(model, "the Hamiltonian".to_string()));
-    }
-    Ok(Evaluation {
-        model: model.name().to_string(),
-        order: order.iter().map(|s| s.to_string()).collect(),
-        rhs,
-        jacobian: jac.chunks(dim).map(<[f64]>::to_vec).collect(),
-        hamiltonian,
-    })
+    Ok((t, y, p))
 }
-
 fn not_finite(model: &dyn Model, what: String) -> CliError {
     CliError::new(format!(
         "model {} is not finite at this point: {what} evaluates to a non-finite number \

@@ -6,6 +6,7 @@ pub mod audit;
 pub mod eval;
 pub mod list;
 pub mod solve;
+pub mod verify;
 
 use clap::{Parser, Subcommand};
 
@@ -55,6 +56,8 @@ pub enum Command {
     Audit(audit::Args),
     /// Solve a mission's two-point boundary-value problem.
     Solve(solve::Args),
+    /// Compare transcribed paper equations with a model's derived ones.
+    Verify(verify::Args),
 }
 
 /// Run a parsed command line.
@@ -64,5 +67,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(a) => eval::run(a),
         Command::Audit(a) => audit::run(a),
         Command::Solve(a) => solve::run(a),
+        Command::Verify(a) => verify::run(a),
     }
 }

@@ -1,0 +1,475 @@
+//! `costate verify MODEL --against FILE [--points FILE]`: a paper's printed
+//! equations, transcribed by a reviewer (format: `costate_codegen::model::transcription`),
+//! against the generated model, at sample points.
+//!
+//! Each `NAME' = ...` is compared with the generated right-hand side of that
+//! state or costate, `H = ...` with the Hamiltonian (control law substituted),
+//! `NAME = ...` with the control law; `let` lines only name sub-expressions. A
+//! control named in a transcribed equation takes the generated law's value
+//! unless the transcription defines it with `let`. Points are drawn from the
+//! model's `sample` ranges (fixed seed), or read from `--points FILE`: a JSON
+//! array of points in the format of `costate eval`.
+//!
+//! Exit status: 0 when every equation agrees, 1 when one differs, 2 when the
+//! file does not parse or names something the model does not have.
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use costate_codegen::model::lower::Value as Lowered;
+use costate_codegen::model::namespace::{lower_expr, Namespace};
+use costate_codegen::model::spec::Shape as DslShape;
+use costate_codegen::model::transcription::{parse_transcription, Target, MAX_TRANSCRIPTION_BYTES};
+use costate_codegen::{ExprId, Graph, SymKind};
+use costate_runtime::{Model, Shape};
+use serde_json::Value;
+
+use super::CliError;
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Registered model name (see `costate list`).
+    pub model: String,
+    /// The transcribed equations (`models/paper/*.txt`); `-` reads standard input.
+    #[arg(long, value_name = "FILE")]
+    pub against: String,
+    /// A JSON array of points in the format of `costate eval` (default: points
+    /// drawn from the model's sample ranges).
+    #[arg(long, value_name = "FILE")]
+    pub points: Option<String>,
+}
+
+/// Largest relative difference (to the equation's largest value at the point)
+/// counted as agreement: a few thousand roundoffs.
+pub const TOLERANCE: f64 = 1e-9;
+
+/// Points drawn from the sample ranges.
+pub const SAMPLE_POINTS: usize = 16;
+
+/// The comparison of one transcribed equation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// `(B1) mu'`
+    pub title: String,
+    pub line: usize,
+    /// Largest relative difference over the points and components.
+    pub max_relative_difference: f64,
+    /// Components (of a vector equation) that differ somewhere; `[0]` for a scalar.
+    pub differing_components: Vec<usize>,
+    pub components: usize,
+}
+
+impl Outcome {
+    pub fn agrees(&self) -> bool {
+        self.differing_components.is_empty()
+    }
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let model = super::list::find(&args.model)?;
+    let text = super::eval::read_input(&args.against, MAX_TRANSCRIPTION_BYTES as u64)?;
+    let points = match &args.points {
+        Some(path) => read_points(model, path)?,
+        None => sample_points(model, SAMPLE_POINTS),
+    };
+    let outcomes = costate_codegen::model::deep::with_deep_stack(|| verify(model, &text, &points))
+        .map_err(|e| CliError::new(format!("{}:{e}", args.against)))?;
+    print!("{}", report(model, &args.against, points.len(), &outcomes));
+    let differ = outcomes.iter().filter(|o| !o.agrees()).count();
+    if differ > 0 {
+        return Err(CliError {
+            message: format!(
+                "{differ} of {} transcribed equations differ from model {}",
+                outcomes.len(),
+                model.name()
+            ),
+            code: 1,
+        });
+    }
+    Ok(())
+}
+
+/// The printed table: one line per compared equation.
+pub fn report(model: &dyn Model, file: &str, points: usize, outcomes: &[Outcome]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "verify {} against {file} at {points} points (agree: relative difference <= {TOLERANCE:e})",
+        model.name()
+    );
+    let width = outcomes.iter().map(|o| o.title.len()).max().unwrap_or(0);
+    for o in outcomes {
+        let verdict = if o.agrees() { "agree " } else { "DIFFER" };
+        let _ = write!(
+            out,
+            "  {:<width$}  {verdict}  max rel. diff {:.1e}",
+            o.title, o.max_relative_difference
+        );
+        if !o.agrees() && o.components > 1 {
+            let list: Vec<String> = o
+                .differing_components
+                .iter()
+                .map(|i| format!("[{i}]"))
+                .collect();
+            let _ = write!(out, "  components {} differ", list.join(", "));
+        }
+        let _ = writeln!(out, "  (line {})", o.line);
+    }
+    let agree = outcomes.iter().filter(|o| o.agrees()).count();
+    let _ = writeln!(
+        out,
+        "{} equations: {agree} agree, {} differ",
+        outcomes.len(),
+        outcomes.len() - agree
+    );
+    out
+}
+
+/// One point: the independent variable, `y`, `p`.
+pub type Point = (f64, Vec<f64>, Vec<f64>);
+
+fn read_points(model: &dyn Model, path: &str) -> Result<Vec<Point>, CliError> {
+    let text = super::eval::read_input(path, super::eval::MAX_POINT_BYTES)?;
+    let value = super::eval::parse_point(&text).map_err(|e| {
+        CliError::new(format!(
+            "malformed JSON in {}: {e}",
+            super::eval::quoted(path)
+        ))
+    })?;
+    let items = match value {
+        Value::Array(items) if !items.is_empty() => items,
+        _ => {
+            return Err(CliError::new(format!(
+                "{}: expected a non-empty JSON array of points in the format of `costate eval`",
+                super::eval::quoted(path)
+            )))
+        }
+    };
+    items
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            super::eval::point_values(model, p)
+                .map_err(|e| CliError::new(format!("point {k}: {}", e.message)))
+        })
+        .collect()
+}
+
+/// `n` points drawn uniformly from the model's sample ranges with a fixed seed.
+pub fn sample_points(model: &dyn Model, n: usize) -> Vec<Point> {
+    let ranges = crate::registry::sample_ranges(model.name()).unwrap_or(&[]);
+    let range = |name: &str, default: (f64, f64)| {
+        ranges
+            .iter()
+            .find(|r| r.0 == name)
+            .map_or(default, |r| (r.1, r.2))
+    };
+    // xorshift64*: reproducible without a dependency.
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut uniform = move || {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut draw = |(lo, hi): (f64, f64)| lo + (hi - lo) * uniform();
+    let mut y_ranges = Vec::new();
+    for s in model.states() {
+        y_ranges.extend(std::iter::repeat_n(
+            range(s.name, (0.5, 1.5)),
+            s.shape.len(),
+        ));
+    }
+    for s in model.states() {
+        y_ranges.extend(std::iter::repeat_n(
+            range(s.costate, (0.5, 1.5)),
+            s.shape.len(),
+        ));
+    }
+    let mut p_ranges = Vec::new();
+    for q in model.parameters() {
+        p_ranges.extend(std::iter::repeat_n(
+            range(q.name, (0.5, 1.5)),
+            q.shape.len(),
+        ));
+    }
+    let t_range = range(model.independent(), (0.0, 1.0));
+    (0..n)
+        .map(|_| {
+            let t = draw(t_range);
+            let y = y_ranges.iter().map(|&r| draw(r)).collect();
+            let p = p_ranges.iter().map(|&r| draw(r)).collect();
+            (t, y, p)
+        })
+        .collect()
+}
+
+fn dsl_shape(s: Shape) -> DslShape {
+    match s {
+        Shape::Scalar => DslShape::Scalar,
+        Shape::Vector3 => DslShape::Vector3,
+    }
+}
+
+fn components(v: &Lowered) -> Vec<ExprId> {
+    match v {
+        Lowered::Scalar(e) => vec![*e],
+        Lowered::Vector(v) => v.0.to_vec(),
+    }
+}
+
+/// Where a name's values are among the generated outputs.
+enum Generated {
+    Rhs(usize, usize),
+    Hamiltonian,
+    Control(usize, usize),
+}
+
+/// Compares every equation of `text` with `model` at `points`. `Err` is a
+/// located message (`LINE:COLUMN: ...`) for a file that does not parse or
+/// names something the model does not have.
+pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Outcome>, String> {
+    let statements = parse_transcription(text).map_err(|e| e.to_string())?;
+    let mut ns = Namespace::new(format!("model {}", model.name()));
+    let mut g = Graph::new();
+    let mut env: HashMap<String, Lowered> = HashMap::new();
+    let mut declare = |ns: &mut Namespace, g: &mut Graph, name: &str, shape: Shape, kind| {
+        ns.declare(name, dsl_shape(shape));
+        let v = match shape {
+            Shape::Scalar => Lowered::Scalar(g.symbol(name, kind)),
+            Shape::Vector3 => Lowered::Vector(g.vector_symbol(name, kind)),
+        };
+        env.insert(name.to_string(), v);
+    };
+    declare(
+        &mut ns,
+        &mut g,
+        model.independent(),
+        Shape::Scalar,
+        SymKind::Independent,
+    );
+    for s in model.states() {
+        declare(&mut ns, &mut g, s.name, s.shape, SymKind::State);
+        declare(&mut ns, &mut g, s.costate, s.shape, SymKind::Costate);
+    }
+    for q in model.parameters() {
+        declare(&mut ns, &mut g, q.name, q.shape, SymKind::Param);
+    }
+    for c in model.controls() {
+        declare(&mut ns, &mut g, c.name, c.shape, SymKind::Control);
+    }
+
+    // Values of the model's symbols at each point, by symbol name.
+    let u_names: Vec<String> = model
+        .controls()
+        .iter()
+        .flat_map(|c| match c.shape {
+            Shape::Scalar => vec![c.name.to_string()],
+            Shape::Vector3 => (0..3).map(|i| format!("{}[{i}]", c.name)).collect(),
+        })
+        .collect();
+    let mut generated = Vec::new();
+    let mut values = Vec::new();
+    for (t, y, p) in points {
+        let mut dy = vec![0.0; model.dim()];
+        model.rhs(*t, y, p, &mut dy);
+        let mut u = vec![0.0; model.n_controls()];
+        model.control_values(*t, y, p, &mut u);
+        let h = model.hamiltonian(*t, y, p);
+        let mut by_name: HashMap<&str, f64> = HashMap::new();
+        by_name.insert(model.independent(), *t);
+        for (name, v) in model.order().iter().zip(y) {
+            by_name.insert(name, *v);
+        }
+        for (name, v) in model.param_order().iter().zip(p) {
+            by_name.insert(name, *v);
+        }
+        for (name, v) in u_names.iter().zip(&u) {
+            by_name.insert(name, *v);
+        }
+        values.push(by_name);
+        generated.push((dy, u, h));
+    }
+
+    let n = model.n_states();
+    let mut outcomes = Vec::new();
+    for st in &statements {
+        let shape = ns.check(&st.value).map_err(|errors| {
+            errors
+                .iter()
+                .map(|e| {
+                    let (line, column) = st.locate(e.loc.start);
+                    format!("{line}:{}: {e}", column + 1)
+                })
+                .collect::<Vec<_>>()
+                .join("\n")
+        })?;
+        let at = |message: String| format!("{}:{}: {message}", st.line, st.column + 1);
+        let expect_shape = |want: Shape, what: &str| -> Result<(), String> {
+            if dsl_shape(want) == shape {
+                return Ok(());
+            }
+            Err(at(format!(
+                "{what} is {} but the transcribed expression is {}",
+                describe(dsl_shape(want)),
+                describe(shape)
+            )))
+        };
+        let lowered = lower_expr(&mut g, &env, &st.value);
+        let target = match &st.target {
+            Target::Let(name) => {
+                ns.declare(name, shape);
+                env.insert(name.clone(), lowered);
+                continue;
+            }
+            Target::Rate(name) => {
+                let mut offset = 0;
+                let mut found = None;
+                for s in model.states() {
+                    if s.name == name {
+                        found = Some((offset, s.shape));
+                    } else if s.costate == name {
+                        found = Some((n + offset, s.shape));
+                    }
+                    offset += s.shape.len();
+                }
+                let Some((slot, sh)) = found else {
+                    let names: Vec<&str> = model
+                        .states()
+                        .iter()
+                        .flat_map(|s| [s.name, s.costate])
+                        .collect();
+                    return Err(at(format!(
+                        "`{name}` is not a state or costate of model {} (its states and costates: {})",
+                        model.name(),
+                        names.join(", ")
+                    )));
+                };
+                expect_shape(sh, &format!("`{name}`"))?;
+                Generated::Rhs(slot, sh.len())
+            }
+            Target::Hamiltonian => {
+                expect_shape(Shape::Scalar, "the Hamiltonian")?;
+                Generated::Hamiltonian
+            }
+            Target::Control(name) => {
+                let mut offset = 0;
+                let mut found = None;
+                for c in model.controls() {
+                    if c.name == name {
+                        found = Some((offset, c.shape));
+                    }
+                    offset += c.shape.len();
+                }
+                let Some((slot, sh)) = found else {
+                    let names: Vec<&str> = model.controls().iter().map(|c| c.name).collect();
+                    return Err(at(format!(
+                        "`{name}` is not a control of model {} (write `{name}' = ...` for a rate, `let {name} = ...` for a definition; its controls: {})",
+                        model.name(),
+                        if names.is_empty() { "none".to_string() } else { names.join(", ") }
+                    )));
+                };
+                expect_shape(sh, &format!("control `{name}`"))?;
+                Generated::Control(slot, sh.len())
+            }
+        };
+        let exprs = components(&lowered);
+        let mut worst: f64 = 0.0;
+        let mut differing = vec![false; exprs.len()];
+        for (by_name, (dy, u, h)) in values.iter().zip(&generated) {
+            let env =
+                |s: costate_codegen::Sym| by_name.get(g.sym_name(s)).copied().unwrap_or(f64::NAN);
+            let transcribed: Vec<f64> = exprs.iter().map(|&e| g.eval(e, &env)).collect();
+            let reference: Vec<f64> = match target {
+                Generated::Rhs(slot, len) => dy[slot..slot + len].to_vec(),
+                Generated::Control(slot, len) => u[slot..slot + len].to_vec(),
+                Generated::Hamiltonian => vec![*h],
+            };
+            // Relative to the largest component of either side at this point,
+            // so that components that vanish exactly compare by roundoff.
+            let scale = transcribed
+                .iter()
+                .chain(&reference)
+                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (i, (a, b)) in transcribed.iter().zip(&reference).enumerate() {
+                let rel = if a == b {
+                    0.0
+                } else if a.is_finite() && b.is_finite() && scale > 0.0 {
+                    (a - b).abs() / scale
+                } else {
+                    f64::INFINITY
+                };
+                worst = worst.max(rel);
+                if rel > TOLERANCE || rel.is_nan() {
+                    differing[i] = true;
+                }
+            }
+        }
+        outcomes.push(Outcome {
+            title: st.title(),
+            line: st.line,
+            max_relative_difference: worst,
+            differing_components: (0..exprs.len()).filter(|&i| differing[i]).collect(),
+            components: exprs.len(),
+        });
+    }
+    if outcomes.is_empty() {
+        return Err("1:1: the file has no equation to compare (`NAME' = ...;`, `H = ...;` or `NAME = ...;`)".into());
+    }
+    Ok(outcomes)
+}
+
+fn describe(s: DslShape) -> &'static str {
+    match s {
+        DslShape::Scalar => "a scalar",
+        DslShape::Vector3 => "a 3-vector",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model() -> &'static dyn Model {
+        crate::registry::find("launch_singular_free").unwrap()
+    }
+
+    #[test]
+    fn right_and_wrong_equations_are_told_apart() {
+        let points = sample_points(model(), 8);
+        let text = "let f = unit(lambda);\n\
+                    (B1) v' = -gm*r/norm(r)^3 + a*f;\n\
+                    (3b) mu' = gm*lambda/norm(r)^3 - 3*gm*dot(lambda, r)*r/norm(r)^5;\n\
+                    (wrong) mu' = gm*lambda/norm(r)^3 - 3*gm*dot(lambda, r)*[r[0], r[1], 0]/norm(r)^5;\n\
+                    H = dot(lambda, -gm*r/norm(r)^3 + a*f) + dot(mu, v);\n\
+                    f = lambda/norm(lambda);\n";
+        let o = verify(model(), text, &points).unwrap();
+        assert_eq!(o.len(), 5);
+        assert!(
+            o[0].agrees() && o[1].agrees() && o[3].agrees() && o[4].agrees(),
+            "{o:?}"
+        );
+        assert_eq!(o[2].differing_components, vec![2]);
+        assert_eq!(o[2].title, "(wrong) mu'");
+        assert!(o[2].max_relative_difference > 1e-3);
+    }
+
+    #[test]
+    fn mistakes_in_the_file_are_located() {
+        let points = sample_points(model(), 2);
+        let e = verify(model(), "x' = 1;", &points).unwrap_err();
+        assert!(
+            e.starts_with("1:1:") && e.contains("not a state or costate"),
+            "{e}"
+        );
+        let e = verify(model(), "\nv' = norm(lamda);", &points).unwrap_err();
+        assert!(
+            e.starts_with("2:11:") && e.contains("did you mean `lambda`"),
+            "{e}"
+        );
+        let e = verify(model(), "v' = norm(r);", &points).unwrap_err();
+        assert!(e.contains("3-vector"), "{e}");
+        let e = verify(model(), "let a2 = 1;", &points).unwrap_err();
+        assert!(e.contains("no equation"), "{e}");
+    }
+}
