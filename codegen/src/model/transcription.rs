@@ -12,7 +12,11 @@
 //! One statement per `;`: `let NAME = EXPR` (a name for later statements),
 //! `NAME' = EXPR` (the rate of a state or costate, vector names allowed),
 //! `H = EXPR` (the Hamiltonian with the control law), `NAME = EXPR` (a control
-//! law). A statement may start with a label in parentheses, `(B1)`; `#` starts
+//! law, or a boundary or switching function; `NAME' = ...` of a control or a
+//! function is its rate along the flow), `dH/dNAME = ...` (a partial derivative
+//! of the Hamiltonian), `at NAME = ...` (fixes a variable at every sample
+//! point, for equations a paper writes under a condition such as `lam_t = 0`).
+//! A statement may start with a label in parentheses, `(B1)`; `#` starts
 //! a comment to the end of the line. Expressions are read by
 //! [`super::parse::parse_expr_str`], and every error is located by line and
 //! column in the file.
@@ -29,8 +33,14 @@ pub enum Target {
     Rate(String),
     /// `H = ...`
     Hamiltonian,
-    /// `NAME = ...`: a control law.
+    /// `NAME = ...`: a control law, or a boundary or switching function.
     Control(String),
+    /// `dH/dNAME = ...`: the partial derivative of the Hamiltonian (control
+    /// law substituted) with respect to a scalar name.
+    Partial(String),
+    /// `at NAME = ...`: every sample point gets this value of `NAME` (a
+    /// paper's equation written for `lam_t = 0`).
+    At(String),
 }
 
 /// One transcribed statement.
@@ -68,6 +78,8 @@ impl Statement {
             Target::Rate(n) => format!("{n}'"),
             Target::Hamiltonian => "H".to_string(),
             Target::Control(n) => n.clone(),
+            Target::Partial(n) => format!("dH/d{n}"),
+            Target::At(n) => format!("at {n}"),
         };
         match &self.label {
             Some(l) => format!("{l} {lhs}"),
@@ -213,6 +225,17 @@ fn statement(chars: &[char], at: &[Pos], from: usize, to: usize) -> Result<State
     let target = if first == "let" && i < to && chars[i].is_whitespace() {
         skip(&mut i);
         Target::Let(name(&mut i)?)
+    } else if first == "at" && i < to && chars[i].is_whitespace() {
+        skip(&mut i);
+        Target::At(name(&mut i)?)
+    } else if first == "dH" && i < to && chars[i] == '/' {
+        i += 1;
+        let wrt_at = i;
+        let wrt = name(&mut i)?;
+        match wrt.strip_prefix('d') {
+            Some(n) if !n.is_empty() => Target::Partial(n.to_string()),
+            _ => return Err(error(at[wrt_at], "expected `dH/dNAME`, e.g. `dH/dphi`")),
+        }
     } else if i < to && chars[i] == '\'' {
         i += 1;
         Target::Rate(first)
@@ -263,9 +286,12 @@ mod tests {
                     let f = unit(lambda); # (12)\n\
                     (B1) v' = -gm*r/norm(r)^3\n    + a*f;\n\
                     H = dot(mu, v);\n\
-                    (4.3) u_r = 2 * lam_r;\n";
+                    (4.3) u_r = 2 * lam_r;\n\
+                    at lam_t = 0; dH/dphi = s/c;\n";
         let s = parse_transcription(text).unwrap();
-        assert_eq!(s.len(), 4);
+        assert_eq!(s.len(), 6);
+        assert_eq!(s[4].target, Target::At("lam_t".into()));
+        assert_eq!(s[5].title(), "dH/dphi");
         assert_eq!(s[0].target, Target::Let("f".into()));
         assert_eq!(s[1].label.as_deref(), Some("(B1)"));
         assert_eq!(s[1].target, Target::Rate("v".into()));

@@ -218,11 +218,162 @@ fn components(v: &Lowered) -> Vec<ExprId> {
     }
 }
 
-/// Where a name's values are among the generated outputs.
-enum Generated {
+/// Where a scalar of the point lives.
+#[derive(Debug, Clone, Copy)]
+enum Slot {
+    T,
+    Y(usize),
+    P(usize),
+}
+
+/// The generated quantity an equation is compared with.
+#[derive(Debug, Clone, Copy)]
+enum Reference {
+    /// `y'` components `[slot, slot + len)`.
     Rhs(usize, usize),
     Hamiltonian,
+    /// Control values `[slot, slot + len)`.
     Control(usize, usize),
+    /// Boundary or switching function `k`.
+    Function(usize),
+    /// Rate along the flow of control values `[slot, slot + len)`.
+    ControlRate(usize, usize),
+    /// Rate along the flow of function `k`.
+    FunctionRate(usize),
+    /// Partial derivative of H in one scalar.
+    Partial(Slot),
+}
+
+impl Reference {
+    /// Whether the generated value is a finite difference of generated code.
+    fn differenced(self) -> bool {
+        matches!(
+            self,
+            Reference::ControlRate(..) | Reference::FunctionRate(_) | Reference::Partial(_)
+        )
+    }
+}
+
+/// Agreement tolerance for quantities that are finite differences of the
+/// generated code (rates of controls and functions, partials of H): a
+/// fourth-order central difference with steps near 1e-3 is good to about 1e-11
+/// on the sample ranges.
+pub const DIFFERENCED_TOLERANCE: f64 = 1e-7;
+
+/// Fourth-order central difference of `f` at 0 with step `h`.
+fn derivative(f: &dyn Fn(f64) -> Vec<f64>, h: f64) -> Vec<f64> {
+    let (a, b, c, d) = (f(2.0 * h), f(h), f(-h), f(-2.0 * h));
+    (0..a.len())
+        .map(|i| (-a[i] + 8.0 * b[i] - 8.0 * c[i] + d[i]) / (12.0 * h))
+        .collect()
+}
+
+fn inf_norm(v: &[f64]) -> f64 {
+    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+}
+
+/// The generated value of `r` at `(t, y, p)`.
+fn generated(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> Vec<f64> {
+    let controls = |t: f64, y: &[f64]| {
+        let mut u = vec![0.0; model.n_controls()];
+        model.control_values(t, y, p, &mut u);
+        u
+    };
+    let rhs = |t: f64, y: &[f64]| {
+        let mut dy = vec![0.0; model.dim()];
+        model.rhs(t, y, p, &mut dy);
+        dy
+    };
+    // Along the flow: (t + s, y + s y').
+    let along = |q: &dyn Fn(f64, &[f64]) -> Vec<f64>| {
+        let dy = rhs(t, y);
+        let h = 1e-3 / inf_norm(&dy).max(1.0);
+        derivative(
+            &|s: f64| {
+                let ys: Vec<f64> = y.iter().zip(&dy).map(|(a, b)| a + s * b).collect();
+                q(t + s, &ys)
+            },
+            h,
+        )
+    };
+    match r {
+        Reference::Rhs(slot, len) => rhs(t, y)[slot..slot + len].to_vec(),
+        Reference::Hamiltonian => vec![model.hamiltonian(t, y, p)],
+        Reference::Control(slot, len) => controls(t, y)[slot..slot + len].to_vec(),
+        Reference::Function(k) => vec![model.function(k, t, y, p)],
+        Reference::ControlRate(slot, len) => {
+            along(&|t, y| controls(t, y)[slot..slot + len].to_vec())
+        }
+        Reference::FunctionRate(k) => along(&|t, y| vec![model.function(k, t, y, p)]),
+        Reference::Partial(slot) => {
+            let x = match slot {
+                Slot::T => t,
+                Slot::Y(i) => y[i],
+                Slot::P(i) => p[i],
+            };
+            let h = 1e-3 * x.abs().max(1.0);
+            derivative(
+                &|s: f64| {
+                    let (mut ts, mut ys, mut ps) = (t, y.to_vec(), p.to_vec());
+                    match slot {
+                        Slot::T => ts += s,
+                        Slot::Y(i) => ys[i] += s,
+                        Slot::P(i) => ps[i] += s,
+                    }
+                    vec![model.hamiltonian(ts, &ys, &ps)]
+                },
+                h,
+            )
+        }
+    }
+}
+
+/// A declared scalar or vector of the point: its first slot and shape.
+fn find_slot(model: &dyn Model, name: &str) -> Option<(Slot, Shape)> {
+    if name == model.independent() {
+        return Some((Slot::T, Shape::Scalar));
+    }
+    for s in model.states() {
+        if s.name == name || s.costate == name {
+            return model.slot(name).map(|i| (Slot::Y(i), s.shape));
+        }
+    }
+    model
+        .parameters()
+        .iter()
+        .find(|q| q.name == name)
+        .and_then(|q| model.param_slot(name).map(|i| (Slot::P(i), q.shape)))
+}
+
+/// Offset and shape of control `name` in `control_values`.
+fn control_slot(model: &dyn Model, name: &str) -> Option<(usize, Shape)> {
+    let mut offset = 0;
+    for c in model.controls() {
+        if c.name == name {
+            return Some((offset, c.shape));
+        }
+        offset += c.shape.len();
+    }
+    None
+}
+
+/// Values of the model's symbols at a point, by symbol name (`r[0]`, `m`).
+fn values_by_name(model: &dyn Model, u_names: &[String], point: &Point) -> HashMap<String, f64> {
+    let (t, y, p) = point;
+    let mut u = vec![0.0; model.n_controls()];
+    model.control_values(*t, y, p, &mut u);
+    let mut by_name = HashMap::new();
+    by_name.insert(model.independent().to_string(), *t);
+    for (name, v) in model.order().iter().zip(y) {
+        by_name.insert(name.to_string(), *v);
+    }
+    for (name, v) in model.param_order().iter().zip(p) {
+        by_name.insert(name.to_string(), *v);
+    }
+    for (name, v) in u_names.iter().zip(&u) {
+        by_name.insert(name.clone(), *v);
+    }
+    by_name
 }
 
 /// Compares every equation of `text` with `model` at `points`. `Err` is a
@@ -258,8 +409,6 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
     for c in model.controls() {
         declare(&mut ns, &mut g, c.name, c.shape, SymKind::Control);
     }
-
-    // Values of the model's symbols at each point, by symbol name.
     let u_names: Vec<String> = model
         .controls()
         .iter()
@@ -268,31 +417,10 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
             Shape::Vector3 => (0..3).map(|i| format!("{}[{i}]", c.name)).collect(),
         })
         .collect();
-    let mut generated = Vec::new();
-    let mut values = Vec::new();
-    for (t, y, p) in points {
-        let mut dy = vec![0.0; model.dim()];
-        model.rhs(*t, y, p, &mut dy);
-        let mut u = vec![0.0; model.n_controls()];
-        model.control_values(*t, y, p, &mut u);
-        let h = model.hamiltonian(*t, y, p);
-        let mut by_name: HashMap<&str, f64> = HashMap::new();
-        by_name.insert(model.independent(), *t);
-        for (name, v) in model.order().iter().zip(y) {
-            by_name.insert(name, *v);
-        }
-        for (name, v) in model.param_order().iter().zip(p) {
-            by_name.insert(name, *v);
-        }
-        for (name, v) in u_names.iter().zip(&u) {
-            by_name.insert(name, *v);
-        }
-        values.push(by_name);
-        generated.push((dy, u, h));
-    }
+    let function_names: Vec<&str> = model.functions().iter().map(|f| f.name).collect();
 
-    let n = model.n_states();
-    let mut outcomes = Vec::new();
+    let mut fixes: Vec<(Slot, ExprId)> = Vec::new();
+    let mut equations: Vec<(&_, Reference, Vec<ExprId>)> = Vec::new();
     for st in &statements {
         let shape = ns.check(&st.value).map_err(|errors| {
             errors
@@ -316,81 +444,127 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
             )))
         };
         let lowered = lower_expr(&mut g, &env, &st.value);
-        let target = match &st.target {
+        let unknown = |name: &str, what: &str| {
+            let names: Vec<&str> = model
+                .states()
+                .iter()
+                .flat_map(|s| [s.name, s.costate])
+                .chain(model.controls().iter().map(|c| c.name))
+                .chain(function_names.iter().copied())
+                .collect();
+            at(format!(
+                "`{name}` is not {what} of model {} (its states, costates, controls and functions: {})",
+                model.name(),
+                names.join(", ")
+            ))
+        };
+        let reference = match &st.target {
             Target::Let(name) => {
                 ns.declare(name, shape);
                 env.insert(name.clone(), lowered);
                 continue;
             }
-            Target::Rate(name) => {
-                let mut offset = 0;
-                let mut found = None;
-                for s in model.states() {
-                    if s.name == name {
-                        found = Some((offset, s.shape));
-                    } else if s.costate == name {
-                        found = Some((n + offset, s.shape));
-                    }
-                    offset += s.shape.len();
-                }
-                let Some((slot, sh)) = found else {
-                    let names: Vec<&str> = model
-                        .states()
-                        .iter()
-                        .flat_map(|s| [s.name, s.costate])
-                        .collect();
-                    return Err(at(format!(
-                        "`{name}` is not a state or costate of model {} (its states and costates: {})",
-                        model.name(),
-                        names.join(", ")
-                    )));
+            Target::At(name) => {
+                let Some((slot, sh)) = find_slot(model, name) else {
+                    return Err(unknown(name, "a variable"));
                 };
-                expect_shape(sh, &format!("`{name}`"))?;
-                Generated::Rhs(slot, sh.len())
+                if sh != Shape::Scalar {
+                    return Err(at(format!("`at` fixes a scalar; write `at {name}[0] = ...` is not supported, fix a scalar variable")));
+                }
+                expect_shape(Shape::Scalar, &format!("`{name}`"))?;
+                fixes.push((slot, components(&lowered)[0]));
+                continue;
+            }
+            Target::Rate(name) => {
+                if let Some((Slot::Y(i), sh)) = find_slot(model, name) {
+                    expect_shape(sh, &format!("`{name}`"))?;
+                    Reference::Rhs(i, sh.len())
+                } else if let Some((i, sh)) = control_slot(model, name) {
+                    expect_shape(sh, &format!("control `{name}`"))?;
+                    Reference::ControlRate(i, sh.len())
+                } else if let Some(k) = model.function_index(name) {
+                    expect_shape(Shape::Scalar, &format!("function `{name}`"))?;
+                    Reference::FunctionRate(k)
+                } else {
+                    return Err(unknown(name, "a state, costate, control or function"));
+                }
             }
             Target::Hamiltonian => {
                 expect_shape(Shape::Scalar, "the Hamiltonian")?;
-                Generated::Hamiltonian
+                Reference::Hamiltonian
             }
             Target::Control(name) => {
-                let mut offset = 0;
-                let mut found = None;
-                for c in model.controls() {
-                    if c.name == name {
-                        found = Some((offset, c.shape));
-                    }
-                    offset += c.shape.len();
+                if let Some((i, sh)) = control_slot(model, name) {
+                    expect_shape(sh, &format!("control `{name}`"))?;
+                    Reference::Control(i, sh.len())
+                } else if let Some(k) = model.function_index(name) {
+                    expect_shape(Shape::Scalar, &format!("function `{name}`"))?;
+                    Reference::Function(k)
+                } else {
+                    return Err(unknown(
+                        name,
+                        "a control or function (write `NAME' = ...` for a rate, `let NAME = ...` for a definition)",
+                    ));
                 }
-                let Some((slot, sh)) = found else {
-                    let names: Vec<&str> = model.controls().iter().map(|c| c.name).collect();
-                    return Err(at(format!(
-                        "`{name}` is not a control of model {} (write `{name}' = ...` for a rate, `let {name} = ...` for a definition; its controls: {})",
-                        model.name(),
-                        if names.is_empty() { "none".to_string() } else { names.join(", ") }
-                    )));
-                };
-                expect_shape(sh, &format!("control `{name}`"))?;
-                Generated::Control(slot, sh.len())
             }
+            Target::Partial(name) => match find_slot(model, name) {
+                Some((slot, Shape::Scalar)) => {
+                    expect_shape(Shape::Scalar, "a partial derivative of H")?;
+                    Reference::Partial(slot)
+                }
+                Some(_) => {
+                    return Err(at(format!(
+                        "`dH/d{name}`: partial derivatives are taken with respect to scalars"
+                    )))
+                }
+                None => return Err(unknown(name, "a scalar variable")),
+            },
         };
-        let exprs = components(&lowered);
+        equations.push((st, reference, components(&lowered)));
+    }
+    if equations.is_empty() {
+        return Err("1:1: the file has no equation to compare (`NAME' = ...;`, `H = ...;` or `NAME = ...;`)".into());
+    }
+
+    // The points, with the `at` values applied in order.
+    let mut fixed: Vec<Point> = Vec::with_capacity(points.len());
+    for point in points {
+        let mut point = point.clone();
+        for &(slot, e) in &fixes {
+            let by_name = values_by_name(model, &u_names, &point);
+            let v = g.eval(e, &|s| {
+                by_name.get(g.sym_name(s)).copied().unwrap_or(f64::NAN)
+            });
+            match slot {
+                Slot::T => point.0 = v,
+                Slot::Y(i) => point.1[i] = v,
+                Slot::P(i) => point.2[i] = v,
+            }
+        }
+        fixed.push(point);
+    }
+    let values: Vec<HashMap<String, f64>> = fixed
+        .iter()
+        .map(|p| values_by_name(model, &u_names, p))
+        .collect();
+
+    let mut outcomes = Vec::new();
+    for (st, reference, exprs) in equations {
+        let tolerance = if reference.differenced() {
+            DIFFERENCED_TOLERANCE
+        } else {
+            TOLERANCE
+        };
         let mut worst: f64 = 0.0;
         let mut differing = vec![false; exprs.len()];
-        for (by_name, (dy, u, h)) in values.iter().zip(&generated) {
+        for ((t, y, p), by_name) in fixed.iter().zip(&values) {
             let env =
                 |s: costate_codegen::Sym| by_name.get(g.sym_name(s)).copied().unwrap_or(f64::NAN);
             let transcribed: Vec<f64> = exprs.iter().map(|&e| g.eval(e, &env)).collect();
-            let reference: Vec<f64> = match target {
-                Generated::Rhs(slot, len) => dy[slot..slot + len].to_vec(),
-                Generated::Control(slot, len) => u[slot..slot + len].to_vec(),
-                Generated::Hamiltonian => vec![*h],
-            };
+            let reference = generated(model, reference, *t, y, p);
             // Relative to the largest component of either side at this point,
             // so that components that vanish exactly compare by roundoff.
-            let scale = transcribed
-                .iter()
-                .chain(&reference)
-                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            let scale = inf_norm(&transcribed).max(inf_norm(&reference));
             for (i, (a, b)) in transcribed.iter().zip(&reference).enumerate() {
                 let rel = if a == b {
                     0.0
@@ -400,7 +574,7 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
                     f64::INFINITY
                 };
                 worst = worst.max(rel);
-                if rel > TOLERANCE || rel.is_nan() {
+                if rel > tolerance || rel.is_nan() {
                     differing[i] = true;
                 }
             }
@@ -412,9 +586,6 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
             differing_components: (0..exprs.len()).filter(|&i| differing[i]).collect(),
             components: exprs.len(),
         });
-    }
-    if outcomes.is_empty() {
-        return Err("1:1: the file has no equation to compare (`NAME' = ...;`, `H = ...;` or `NAME = ...;`)".into());
     }
     Ok(outcomes)
 }
@@ -454,12 +625,28 @@ mod tests {
         assert!(o[2].max_relative_difference > 1e-3);
     }
 
+    /// Rates of controls and functions along the flow and partials of H are
+    /// finite differences of the generated code: right ones agree, a wrong
+    /// sign differs.
+    #[test]
+    fn rates_and_partials_are_compared_by_differences() {
+        let points = sample_points(model(), 4);
+        let text = "(lambda-hat rate) f' = -mu/norm(lambda) + f*dot(f, mu)/norm(lambda);\n\
+                    (wrong) f' = mu/norm(lambda) + f*dot(f, mu)/norm(lambda);\n\
+                    radius' = dot(r, v)/norm(r);\n\
+                    dH/dgm = -dot(lambda, r)/norm(r)^3;\n\
+                    at a = 0; H = dot(lambda, -gm*r/norm(r)^3) + dot(mu, v);\n";
+        let o = verify(model(), text, &points).unwrap();
+        let agree: Vec<bool> = o.iter().map(Outcome::agrees).collect();
+        assert_eq!(agree, [true, false, true, true, true], "{o:?}");
+    }
+
     #[test]
     fn mistakes_in_the_file_are_located() {
         let points = sample_points(model(), 2);
         let e = verify(model(), "x' = 1;", &points).unwrap_err();
         assert!(
-            e.starts_with("1:1:") && e.contains("not a state or costate"),
+            e.starts_with("1:1:") && e.contains("is not a state, costate, control or function"),
             "{e}"
         );
         let e = verify(model(), "\nv' = norm(lamda);", &points).unwrap_err();
