@@ -57,9 +57,22 @@ pub struct Outcome {
     /// Components (of a vector equation) that differ somewhere; `[0]` for a scalar.
     pub differing_components: Vec<usize>,
     pub components: usize,
+    /// Why an equation that does not check differs (`cannot find ...`).
+    pub note: Option<String>,
 }
 
 impl Outcome {
+    fn invalid(title: String, line: usize, why: String) -> Self {
+        Outcome {
+            title,
+            line,
+            max_relative_difference: f64::INFINITY,
+            differing_components: vec![0],
+            components: 1,
+            note: Some(format!("does not check against the model: {why}")),
+        }
+    }
+
     pub fn agrees(&self) -> bool {
         self.differing_components.is_empty()
     }
@@ -113,7 +126,11 @@ pub fn report(model: &dyn Model, file: &str, points: usize, outcomes: &[Outcome]
                 .collect();
             let _ = write!(out, "  components {} differ", list.join(", "));
         }
-        let _ = writeln!(out, "  (line {})", o.line);
+        let _ = write!(out, "  (line {})", o.line);
+        if let Some(note) = &o.note {
+            let _ = write!(out, "\n      {note}");
+        }
+        let _ = writeln!(out);
     }
     let agree = outcomes.iter().filter(|o| o.agrees()).count();
     let _ = writeln!(
@@ -420,18 +437,28 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
     let function_names: Vec<&str> = model.functions().iter().map(|f| f.name).collect();
 
     let mut fixes: Vec<(Slot, ExprId)> = Vec::new();
+    // Statements that do not check, with the number of equations before them.
+    let mut invalid = Vec::new();
     let mut equations: Vec<(&_, Reference, Vec<ExprId>)> = Vec::new();
     for st in &statements {
-        let shape = ns.check(&st.value).map_err(|errors| {
-            errors
-                .iter()
-                .map(|e| {
-                    let (line, column) = st.locate(e.loc.start);
-                    format!("{line}:{}: {e}", column + 1)
-                })
-                .collect::<Vec<_>>()
-                .join("\n")
-        })?;
+        // An equation whose right-hand side does not check (an unknown name,
+        // a scalar added to a vector) differs from the model: that is how a
+        // misprinted subscript or a lost dot shows. The message says where.
+        let shape = match ns.check(&st.value) {
+            Ok(shape) => shape,
+            Err(errors) => {
+                let why = errors
+                    .iter()
+                    .map(|e| {
+                        let (line, column) = st.locate(e.loc.start);
+                        format!("{line}:{}: {}", column + 1, e.message)
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ");
+                invalid.push((equations.len(), st, why));
+                continue;
+            }
+        };
         let at = |message: String| format!("{}:{}: {message}", st.line, st.column + 1);
         let expect_shape = |want: Shape, what: &str| -> Result<(), String> {
             if dsl_shape(want) == shape {
@@ -522,7 +549,7 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
         };
         equations.push((st, reference, components(&lowered)));
     }
-    if equations.is_empty() {
+    if equations.is_empty() && invalid.is_empty() {
         return Err("1:1: the file has no equation to compare (`NAME' = ...;`, `H = ...;` or `NAME = ...;`)".into());
     }
 
@@ -549,7 +576,11 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
         .collect();
 
     let mut outcomes = Vec::new();
-    for (st, reference, exprs) in equations {
+    let mut invalid = invalid.into_iter().peekable();
+    for (k, (st, reference, exprs)) in equations.into_iter().enumerate() {
+        while let Some((_, st, why)) = invalid.next_if(|(before, _, _)| *before == k) {
+            outcomes.push(Outcome::invalid(st.title(), st.line, why));
+        }
         let tolerance = if reference.differenced() {
             DIFFERENCED_TOLERANCE
         } else {
@@ -585,7 +616,11 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
             max_relative_difference: worst,
             differing_components: (0..exprs.len()).filter(|&i| differing[i]).collect(),
             components: exprs.len(),
+            note: None,
         });
+    }
+    for (_, st, why) in invalid {
+        outcomes.push(Outcome::invalid(st.title(), st.line, why));
     }
     Ok(outcomes)
 }
@@ -649,10 +684,24 @@ mod tests {
             e.starts_with("1:1:") && e.contains("is not a state, costate, control or function"),
             "{e}"
         );
-        let e = verify(model(), "\nv' = norm(lamda);", &points).unwrap_err();
+        // A right-hand side that does not check is an equation that differs,
+        // with the located reason.
+        let o = verify(
+            model(),
+            "\nv' = norm(lamda)*r;\nlet q = r + 1;\nr' = q;",
+            &points,
+        )
+        .unwrap();
+        assert_eq!(o.len(), 3);
+        assert!(o.iter().all(|o| !o.agrees()));
+        let note = o[0].note.as_deref().unwrap();
         assert!(
-            e.starts_with("2:11:") && e.contains("did you mean `lambda`"),
-            "{e}"
+            note.contains("2:11:") && note.contains("did you mean `lambda`"),
+            "{note}"
+        );
+        assert!(
+            o[1].title == "let q" && o[2].note.as_deref().unwrap().contains("`q`"),
+            "{o:?}"
         );
         let e = verify(model(), "v' = norm(r);", &points).unwrap_err();
         assert!(e.contains("3-vector"), "{e}");
