@@ -3,8 +3,15 @@
 //! against the generated model, at sample points.
 //!
 //! Each `NAME' = ...` is compared with the generated right-hand side of that
-//! state or costate, `H = ...` with the Hamiltonian (control law substituted),
-//! `NAME = ...` with the control law; `let` lines only name sub-expressions. A
+//! state or costate (or, for a boundary or switching function, its rate
+//! `dt + grad . y'` from the generated gradient; for a control, the fourth-order
+//! central difference of the generated law along the flow), `H = ...` with the
+//! Hamiltonian (control law substituted), `NAME = ...` with the control law or
+//! the function, `dH/dNAME = ...` with a central difference of the generated
+//! Hamiltonian; `let` lines only name sub-expressions, `at NAME = ...` sets
+//! `NAME` at every point (for equations a paper writes under a condition).
+//! An equation whose right-hand side does not check against the model (a
+//! misprinted name, a vector in a scalar equation) differs. A
 //! control named in a transcribed equation takes the generated law's value
 //! unless the transcription defines it with `let`. Points are drawn from the
 //! model's `sample` ranges (fixed seed), or read from `--points FILE`: a JSON
@@ -255,7 +262,7 @@ enum Reference {
     Function(usize),
     /// Rate along the flow of control values `[slot, slot + len)`.
     ControlRate(usize, usize),
-    /// Rate along the flow of function `k`.
+    /// Rate along the flow of function `k`, from its generated gradient.
     FunctionRate(usize),
     /// Partial derivative of H in one scalar.
     Partial(Slot),
@@ -264,15 +271,12 @@ enum Reference {
 impl Reference {
     /// Whether the generated value is a finite difference of generated code.
     fn differenced(self) -> bool {
-        matches!(
-            self,
-            Reference::ControlRate(..) | Reference::FunctionRate(_) | Reference::Partial(_)
-        )
+        matches!(self, Reference::ControlRate(..) | Reference::Partial(_))
     }
 }
 
 /// Agreement tolerance for quantities that are finite differences of the
-/// generated code (rates of controls and functions, partials of H): a
+/// generated code (rates of controls, partials of H): a
 /// fourth-order central difference with steps near 1e-3 is good to about 1e-11
 /// on the sample ranges.
 pub const DIFFERENCED_TOLERANCE: f64 = 1e-7;
@@ -289,8 +293,25 @@ fn inf_norm(v: &[f64]) -> f64 {
     v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
-/// The generated value of `r` at `(t, y, p)`.
-fn generated(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> Vec<f64> {
+/// The generated value of `r` at `(t, y, p)`, and the size below which a
+/// difference is roundoff: for a finite difference, the size of the quantity
+/// differenced (the rate of a constant of the motion is 0 to about 1e-13 of
+/// the constant), otherwise 0.
+fn generated(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> (Vec<f64>, f64) {
+    let floor = match r {
+        Reference::ControlRate(slot, len) => {
+            let mut u = vec![0.0; model.n_controls()];
+            model.control_values(t, y, p, &mut u);
+            inf_norm(&u[slot..slot + len])
+        }
+        Reference::FunctionRate(k) => function_rate(model, k, t, y, p).1,
+        Reference::Partial(_) => model.hamiltonian(t, y, p).abs(),
+        _ => 0.0,
+    };
+    (generated_value(model, r, t, y, p), floor)
+}
+
+fn generated_value(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> Vec<f64> {
     let controls = |t: f64, y: &[f64]| {
         let mut u = vec![0.0; model.n_controls()];
         model.control_values(t, y, p, &mut u);
@@ -321,7 +342,7 @@ fn generated(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> V
         Reference::ControlRate(slot, len) => {
             along(&|t, y| controls(t, y)[slot..slot + len].to_vec())
         }
-        Reference::FunctionRate(k) => along(&|t, y| vec![model.function(k, t, y, p)]),
+        Reference::FunctionRate(k) => vec![function_rate(model, k, t, y, p).0],
         Reference::Partial(slot) => {
             let x = match slot {
                 Slot::T => t,
@@ -343,6 +364,20 @@ fn generated(model: &dyn Model, r: Reference, t: f64, y: &[f64], p: &[f64]) -> V
             )
         }
     }
+}
+
+/// The rate of function `k` along the flow from its generated gradient,
+/// `dt + grad . y'`, and the sum of the sizes of its terms (the scale at which
+/// a rate that cancels to zero, such as that of a first integral, is roundoff).
+fn function_rate(model: &dyn Model, k: usize, t: f64, y: &[f64], p: &[f64]) -> (f64, f64) {
+    let mut dy = vec![0.0; model.dim()];
+    model.rhs(t, y, p, &mut dy);
+    let mut grad = vec![0.0; model.dim()];
+    let dt = model.function_gradient(k, t, y, p, &mut grad);
+    let terms = grad.iter().zip(&dy).map(|(g, d)| g * d);
+    let rate = dt + terms.clone().sum::<f64>();
+    let size = dt.abs() + terms.map(f64::abs).sum::<f64>();
+    (rate, size)
 }
 
 /// A declared scalar or vector of the point: its first slot and shape.
@@ -592,10 +627,10 @@ pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Out
             let env =
                 |s: costate_codegen::Sym| by_name.get(g.sym_name(s)).copied().unwrap_or(f64::NAN);
             let transcribed: Vec<f64> = exprs.iter().map(|&e| g.eval(e, &env)).collect();
-            let reference = generated(model, reference, *t, y, p);
+            let (reference, floor) = generated(model, reference, *t, y, p);
             // Relative to the largest component of either side at this point,
             // so that components that vanish exactly compare by roundoff.
-            let scale = inf_norm(&transcribed).max(inf_norm(&reference));
+            let scale = inf_norm(&transcribed).max(inf_norm(&reference)).max(floor);
             for (i, (a, b)) in transcribed.iter().zip(&reference).enumerate() {
                 let rel = if a == b {
                     0.0
