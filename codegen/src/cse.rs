@@ -25,6 +25,8 @@ pub struct Program {
     pub(crate) outputs: Vec<ExprId>,
     /// Names and kinds of every symbol of the graph, by `Sym` index.
     pub(crate) syms: Vec<(String, SymKind)>,
+    /// The graph node of each local node.
+    pub(crate) origin: Vec<ExprId>,
     n_temps: usize,
 }
 
@@ -77,6 +79,7 @@ impl Program {
             outputs,
             syms,
             n_temps,
+            origin: order,
         }
     }
 

@@ -52,6 +52,7 @@ pub mod diff;
 pub mod emit;
 pub mod eval;
 pub mod ir;
+pub mod listing;
 pub mod model;
 pub mod ops;
 pub mod pretty;

@@ -31,7 +31,8 @@ fn sign_prec(c: f64) -> Prec {
     }
 }
 
-struct Text<'a>(&'a Program);
+/// The plain-text style (also used by [`crate::listing`]).
+pub(crate) struct Text<'a>(pub(crate) &'a Program);
 
 impl Style for Text<'_> {
     type Out = String;

@@ -1,10 +1,12 @@
 //! The audit: the derived equations as text and LaTeX, built at expansion time
 //! so that a reviewer can hold them against a paper (`costate audit MODEL`).
 
+use crate::listing::{listing, Section};
 use crate::print::latex_name;
 use crate::{ExprId, OpCount, Program};
 
 use super::derive::Derived;
+use super::lower::Value;
 use super::validate::Checked;
 
 /// Audit strings and operation counts of a derived model.
@@ -73,7 +75,6 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let pjac_prog = Program::new(g, &pjac_outs);
     let both: Vec<ExprId> = d.rhs.iter().chain(&jac_outs).copied().collect();
     let both_prog = Program::new(g, &both);
-    let h_prog = Program::new(g, &[d.hamiltonian]);
 
     let mut f_outs = Vec::new();
     let mut f_names = Vec::new();
@@ -169,25 +170,64 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         pjac_prog.op_count()
     );
 
+    let mut named = std::collections::HashMap::new();
+    for (name, value) in &l.lets {
+        match value {
+            Value::Scalar(e) => {
+                named.insert(*e, name.clone());
+            }
+            Value::Vector(v) => {
+                for (i, e) in v.0.iter().enumerate() {
+                    named.insert(*e, format!("{name}[{i}]"));
+                }
+            }
+        }
+    }
+    for (s, law) in &d.control_map {
+        named.insert(*law, name_of(*s));
+    }
+    let mut sections = vec![
+        Section {
+            title: "Canonical equations, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):"
+                .into(),
+            outputs: d.rhs_open.clone(),
+            names: rates.clone(),
+        },
+        Section {
+            title: "Control laws, in closed form (substituted into the equations above):".into(),
+            outputs: laws.clone(),
+            names: control_names.clone(),
+        },
+        Section {
+            title: "Closed-loop Jacobian d rhs / d y (nonzero entries):".into(),
+            outputs: jac_outs.clone(),
+            names: jac_names.clone(),
+        },
+        Section {
+            title: "Parameter Jacobian d rhs / d p (nonzero entries):".into(),
+            outputs: pjac_outs.clone(),
+            names: pjac_names.clone(),
+        },
+        Section {
+            title: "Hamiltonian with the control laws substituted:".into(),
+            outputs: vec![d.hamiltonian],
+            names: vec!["H".to_string()],
+        },
+    ];
+    if !f_outs.is_empty() {
+        sections.push(Section {
+            title: "Boundary and switching functions and their gradients:".into(),
+            outputs: f_outs.clone(),
+            names: f_names.clone(),
+        });
+    }
+    let listing = listing(g, &sections, &named);
+
     let mut text = header.clone();
     text.push('\n');
     text.push_str(&declared);
-    text.push_str(
-        "\nCanonical equations, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
-    );
-    text.push_str(&open.to_text(&rates));
-    text.push_str("\nControl laws, in closed form (substituted into the equations above):\n");
-    text.push_str(&laws_prog.to_text(&control_names));
-    text.push_str("\nClosed-loop Jacobian d rhs / d y (nonzero entries):\n");
-    text.push_str(&jac_prog.to_text(&jac_names));
-    text.push_str("\nParameter Jacobian d rhs / d p (nonzero entries):\n");
-    text.push_str(&pjac_prog.to_text(&pjac_names));
-    text.push_str("\nHamiltonian with the control laws substituted:\n");
-    text.push_str(&h_prog.to_text(&["H".to_string()]));
-    if !f_outs.is_empty() {
-        text.push_str("\nBoundary and switching functions and their gradients:\n");
-        text.push_str(&f_prog.to_text(&f_names));
-    }
+    text.push('\n');
+    text.push_str(&listing.text);
     text.push('\n');
     text.push_str(&ops);
 

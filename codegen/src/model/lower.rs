@@ -35,6 +35,9 @@ pub struct Lowered {
     pub h: ExprId,
     /// Boundary and switching functions, controls as symbols.
     pub functions: Vec<ExprId>,
+    /// The value of every `let` the model uses, by name (for the audit, which
+    /// names temporaries after the model's own definitions).
+    pub lets: Vec<(String, Value)>,
 }
 
 fn symbols(g: &mut Graph, name: &str, shape: Shape, kind: SymKind) -> (Value, Vec<Sym>) {
@@ -102,6 +105,11 @@ pub fn lower(m: &Checked) -> Lowered {
     }
     let h = lw.scalar(m.hamiltonian);
     let functions = m.functions.iter().map(|f| lw.scalar(f.value)).collect();
+    let lets = m
+        .lets
+        .iter()
+        .filter_map(|d| lw.env.get(&d.name.text).map(|v| (d.name.text.clone(), *v)))
+        .collect();
     xs.extend(lams);
     Lowered {
         g,
@@ -112,6 +120,7 @@ pub fn lower(m: &Checked) -> Lowered {
         laws,
         h,
         functions,
+        lets,
     }
 }
 
