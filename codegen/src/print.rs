@@ -89,33 +89,105 @@ const GREEK: [&str; 24] = [
     "omega", "varphi",
 ];
 
-/// `lambda[0]` -> `\lambda_{0}`, `omega_max` -> `\omega_{\mathrm{max}}`, `gm` -> `\mathrm{gm}`.
+/// A Greek letter's LaTeX command, with the papers' `lam` for lambda.
+fn greek(name: &str) -> Option<String> {
+    let lower = name.to_lowercase();
+    let full = if lower == "lam" {
+        "lambda"
+    } else {
+        lower.as_str()
+    };
+    GREEK.contains(&full).then(|| format!("\\{full}"))
+}
+
+/// One subscript part: `theta` -> `\theta`, `r` -> `r`, `utheta` -> `u_{\theta}`
+/// (the `u_theta` of `lambda_{u_theta}`), `orb` -> `\mathrm{orb}`.
+fn subscript(part: &str) -> String {
+    if let Some(g) = greek(part) {
+        return g;
+    }
+    if part.chars().count() == 1 {
+        return part.to_owned();
+    }
+    if let Some(rest) = part.strip_prefix('u') {
+        if let Some(g) = greek(rest) {
+            return format!("u_{{{g}}}");
+        }
+        if rest.chars().count() == 1 {
+            return format!("u_{{{rest}}}");
+        }
+    }
+    format!("\\mathrm{{{part}}}")
+}
+
+/// The papers' symbols for DSL names: `lambda[0]` -> `\lambda_{0}`, `lam_r` ->
+/// `\lambda_{r}`, `lam_utheta` -> `\lambda_{u_{\theta}}`, `cap_lam_theta` ->
+/// `\Lambda_{\theta}`, `sin_psi` -> `\sin\psi`, `lam_hat` -> `\hat{\lambda}`,
+/// `omega_max` -> `\omega_{\mathrm{max}}`, `gm` -> `\mathrm{gm}`; a name of
+/// several words (`flight_path_sine`) is set upright as it is written.
 pub fn latex_name(name: &str) -> String {
     let (base, index) = match name.split_once('[') {
         Some((b, rest)) => (b, Some(rest.trim_end_matches(']'))),
         None => (name, None),
     };
-    let (head, tail) = match base.split_once('_') {
-        Some((h, t)) => (h, Some(t)),
-        None => (base, None),
-    };
-    let head = if GREEK.contains(&head.to_lowercase().as_str()) {
-        format!("\\{head}")
-    } else if head.chars().count() == 1 {
-        head.to_owned()
-    } else {
-        format!("\\mathrm{{{head}}}")
-    };
-    let subs: Vec<String> = tail
-        .map(|t| format!("\\mathrm{{{}}}", t.replace('_', "\\_")))
-        .into_iter()
-        .chain(index.map(str::to_owned))
-        .collect();
-    if subs.is_empty() {
-        head
-    } else {
-        format!("{head}_{{{}}}", subs.join(","))
+    let mut parts: Vec<&str> = base.split('_').filter(|p| !p.is_empty()).collect();
+    if parts.is_empty() {
+        return format!("\\mathrm{{{}}}", name.replace('_', "\\_"));
     }
+    let with_index = |s: String, subs: Vec<String>| {
+        let subs: Vec<String> = subs.into_iter().chain(index.map(str::to_owned)).collect();
+        if subs.is_empty() {
+            s
+        } else {
+            format!("{s}_{{{}}}", subs.join(","))
+        }
+    };
+    // `sin_psi`: a function of a symbol.
+    if parts.len() > 1 && matches!(parts[0], "sin" | "cos" | "tan") {
+        let arg = latex_name(&parts[1..].join("_"));
+        return with_index(format!("\\{}{arg}", parts[0]), Vec::new());
+    }
+    let mut capital = false;
+    if parts[0] == "cap" && parts.len() > 1 {
+        capital = true;
+        parts.remove(0);
+    }
+    let hat = parts.len() > 1 && parts.last() == Some(&"hat");
+    if hat {
+        parts.pop();
+    }
+    let head = match greek(parts[0]) {
+        Some(g) if capital => {
+            let mut c = g.chars();
+            let slash = c.next().unwrap_or('\\');
+            let first: String = c
+                .next()
+                .map(|x| x.to_uppercase().collect())
+                .unwrap_or_default();
+            format!("{slash}{first}{}", c.as_str())
+        }
+        Some(g) => g,
+        None if parts[0].chars().count() == 1 => parts[0].to_owned(),
+        None => {
+            let words = parts[1..]
+                .iter()
+                .filter(|p| subscript(p).starts_with("\\mathrm"))
+                .count();
+            if words > 0 {
+                return with_index(
+                    format!("\\mathrm{{{}}}", base.replace('_', "\\_")),
+                    Vec::new(),
+                );
+            }
+            format!("\\mathrm{{{}}}", parts[0])
+        }
+    };
+    let head = if hat {
+        format!("\\hat{{{head}}}")
+    } else {
+        head
+    };
+    with_index(head, parts[1..].iter().map(|p| subscript(p)).collect())
 }
 
 fn latex_number(c: f64) -> String {

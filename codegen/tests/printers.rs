@@ -61,7 +61,18 @@ fn latex_names_follow_the_papers_symbols() {
     assert_eq!(latex_name("omega_max"), "\\omega_{\\mathrm{max}}");
     assert_eq!(latex_name("gm"), "\\mathrm{gm}");
     assert_eq!(latex_name("r"), "r");
-    assert_eq!(latex_name("lam_r"), "\\mathrm{lam}_{\\mathrm{r}}");
+    assert_eq!(latex_name("lam_r"), "\\lambda_{r}");
+    assert_eq!(latex_name("cap_lam_theta"), "\\Lambda_{\\theta}");
+    assert_eq!(latex_name("lam_utheta"), "\\lambda_{u_{\\theta}}");
+    assert_eq!(latex_name("lam_ur"), "\\lambda_{u_{r}}");
+    assert_eq!(latex_name("sin_psi"), "\\sin\\psi");
+    assert_eq!(latex_name("lam_hat[2]"), "\\hat{\\lambda}_{2}");
+    assert_eq!(latex_name("a_orb"), "a_{\\mathrm{orb}}");
+    assert_eq!(
+        latex_name("flight_path_sine"),
+        "\\mathrm{flight\\_path\\_sine}"
+    );
+    assert_eq!(latex_name("u_theta"), "u_{\\theta}");
 }
 
 #[test]

@@ -71,7 +71,7 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let rhs_prog = Program::new(g, &d.rhs);
     let (jac_outs, jac_names, jac_tex) = nonzero(d, &d.jacobian, &rates, &order);
     let jac_prog = Program::new(g, &jac_outs);
-    let (pjac_outs, pjac_names, _) = nonzero(d, &d.param_jacobian, &rates, &porder);
+    let (pjac_outs, pjac_names, pjac_tex) = nonzero(d, &d.param_jacobian, &rates, &porder);
     let pjac_prog = Program::new(g, &pjac_outs);
     let both: Vec<ExprId> = d.rhs.iter().chain(&jac_outs).copied().collect();
     let both_prog = Program::new(g, &both);
@@ -231,25 +231,52 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     text.push('\n');
     text.push_str(&ops);
 
-    let mut latex = String::new();
-    for line in header.lines() {
-        latex.push_str(&format!("% {line}\n"));
-    }
-    latex.push_str("% Canonical equations, controls held fixed\n");
-    let rates_tex: Vec<String> = rates.iter().map(|r| tex_rate_or_name(r)).collect();
-    latex.push_str(&open.to_latex(&rates_tex));
-    latex.push_str("% Control laws\n");
-    let controls_tex: Vec<String> = control_names.iter().map(|n| latex_name(n)).collect();
-    latex.push_str(&laws_prog.to_latex(&controls_tex));
-    latex.push_str("% Closed-loop Jacobian (nonzero entries)\n");
-    latex.push_str(&jac_prog.to_latex(&jac_tex));
-    if !f_outs.is_empty() {
-        latex.push_str("% Boundary and switching functions and their gradients\n");
-        latex.push_str(&f_prog.to_latex(&f_tex));
-    }
-    for line in ops.lines() {
-        latex.push_str(&format!("% {line}\n"));
-    }
+    let latex = latex_document(&LatexParts {
+        title: &format!("Audit of model {} ({})", spec.name, spec.type_name),
+        header: &header,
+        declared: &declared,
+        sections: &[
+            (
+                "Canonical equations, controls held fixed",
+                open.to_latex(
+                    &rates
+                        .iter()
+                        .map(|r| tex_rate_or_name(r))
+                        .collect::<Vec<_>>(),
+                ),
+            ),
+            (
+                "Control laws",
+                laws_prog.to_latex(
+                    &control_names
+                        .iter()
+                        .map(|n| latex_name(n))
+                        .collect::<Vec<_>>(),
+                ),
+            ),
+            (
+                "Closed-loop Jacobian (nonzero entries)",
+                jac_prog.to_latex(&jac_tex),
+            ),
+            (
+                "Parameter Jacobian (nonzero entries)",
+                pjac_prog.to_latex(&pjac_tex),
+            ),
+            (
+                "Hamiltonian with the control laws substituted",
+                Program::new(g, &[d.hamiltonian]).to_latex(&["H".to_string()]),
+            ),
+            (
+                "Boundary and switching functions and their gradients",
+                if f_outs.is_empty() {
+                    String::new()
+                } else {
+                    f_prog.to_latex(&f_tex)
+                },
+            ),
+        ],
+        ops: &ops,
+    });
 
     Audit {
         text,
@@ -258,4 +285,45 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         jacobian_ops,
         both_ops,
     }
+}
+
+/// What the LaTeX audit holds.
+struct LatexParts<'a> {
+    title: &'a str,
+    header: &'a str,
+    declared: &'a str,
+    /// Title and `aligned` block of each section (empty: left out).
+    sections: &'a [(&'a str, String)],
+    ops: &'a str,
+}
+
+/// A complete LaTeX document (`pdflatex` compiles it with `amsmath` only): the
+/// declared source verbatim, then one `align*` per section, which may break
+/// across pages.
+fn latex_document(p: &LatexParts) -> String {
+    let mut out = String::from(
+        "\\documentclass{article}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\n",
+    );
+    out += &format!("\\section*{{{}}}\n", p.title.replace('_', "\\_"));
+    out += "\\begin{verbatim}\n";
+    out += p.header;
+    out += "\\end{verbatim}\n\\subsection*{Declared source}\n\\begin{verbatim}\n";
+    out += p
+        .declared
+        .strip_prefix("As declared:\n")
+        .unwrap_or(p.declared);
+    out += "\\end{verbatim}\n";
+    for (title, block) in p.sections {
+        if block.is_empty() {
+            continue;
+        }
+        out += &format!("\\subsection*{{{title}}}\n");
+        out += &block
+            .replace("\\begin{aligned}", "\\begin{align*}")
+            .replace("\\end{aligned}", "\\end{align*}");
+    }
+    out += "\\subsection*{Operation counts}\n\\begin{verbatim}\n";
+    out += p.ops.strip_prefix("Operation counts:\n").unwrap_or(p.ops);
+    out += "\\end{verbatim}\n\\end{document}\n";
+    out
 }

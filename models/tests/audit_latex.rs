@@ -1,0 +1,111 @@
+//! `costate audit MODEL --latex` is a complete LaTeX document for every model:
+//! structurally (environments opened and closed in order, braces balanced, the
+//! papers' symbols for compound names) and, where a TeX engine is installed
+//! (`pdflatex`, Debian's `texlive-latex-base`), compiled by it without errors.
+
+use std::process::Command;
+
+fn latex(model: &str) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_costate"))
+        .args(["audit", model, "--latex"])
+        .output()
+        .expect("the costate binary runs");
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+const MODELS: [&str; 8] = [
+    "polar_mass",
+    "polar_veubeke",
+    "orbital_veubeke",
+    "launch_singular_planar",
+    "launch_regular_planar",
+    "launch_regular_free",
+    "launch_singular_free",
+    "space_tug",
+];
+
+#[test]
+fn every_latex_audit_is_a_well_formed_document() {
+    for model in MODELS {
+        let tex = latex(model);
+        assert!(tex.starts_with("\\documentclass{article}"), "{model}");
+        assert!(tex.trim_end().ends_with("\\end{document}"), "{model}");
+        // Environments nest properly.
+        let mut stack = Vec::new();
+        let mut rest = tex.as_str();
+        while let Some(k) = rest
+            .find("\\begin{")
+            .into_iter()
+            .chain(rest.find("\\end{"))
+            .min()
+        {
+            let is_begin = rest[k..].starts_with("\\begin{");
+            let start = k + if is_begin { 7 } else { 5 };
+            let end = start + rest[start..].find('}').unwrap();
+            let env = &rest[start..end];
+            if is_begin {
+                stack.push(env.to_string());
+            } else {
+                assert_eq!(stack.pop().as_deref(), Some(env), "{model}: \\end{{{env}}}");
+            }
+            rest = &rest[end..];
+        }
+        assert!(stack.is_empty(), "{model}: unclosed {stack:?}");
+        // Braces balance outside the verbatim blocks.
+        let mut depth = 0i64;
+        for part in tex.split("\\begin{verbatim}") {
+            let math = part.split("\\end{verbatim}").last().unwrap_or("");
+            for c in math.chars() {
+                depth += match c {
+                    '{' => 1,
+                    '}' => -1,
+                    _ => 0,
+                };
+                assert!(depth >= 0, "{model}: unbalanced braces");
+            }
+        }
+        assert_eq!(depth, 0, "{model}: unbalanced braces");
+        for section in [
+            "Declared source",
+            "Parameter Jacobian",
+            "Hamiltonian with",
+            "Control laws",
+        ] {
+            assert!(tex.contains(section), "{model}: {section}");
+        }
+    }
+    let orbital = latex("orbital_veubeke");
+    assert!(orbital.contains("\\Lambda_{\\theta}") && orbital.contains("\\sin\\psi"));
+    assert!(!orbital.contains("\\mathrm{cap}"));
+    let polar = latex("polar_veubeke");
+    assert!(polar.contains("\\lambda_{u_{r}}") && polar.contains("\\lambda_{u_{\\theta}}"));
+}
+
+#[test]
+fn every_latex_audit_compiles_where_pdflatex_is_installed() {
+    let have_tex = Command::new("pdflatex")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have_tex {
+        eprintln!("pdflatex not installed: the structural test above stands in for it");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("costate-latex-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for model in MODELS {
+        let file = dir.join(format!("{model}.tex"));
+        std::fs::write(&file, latex(model)).unwrap();
+        let out = Command::new("pdflatex")
+            .args(["-interaction=nonstopmode", "-halt-on-error"])
+            .arg(&file)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let log = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{model}: pdflatex failed:\n{log}");
+        assert!(dir.join(format!("{model}.pdf")).exists(), "{model}: no PDF");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
