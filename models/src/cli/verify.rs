@@ -92,7 +92,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         Some(path) => read_points(model, path)?,
         None => sample_points(model, SAMPLE_POINTS),
     };
-    let outcomes = costate_codegen::model::deep::with_deep_stack(|| verify(model, &text, &points))
+    let outcomes = verify(model, &text, &points)
         .map_err(|e| CliError::new(format!("{}:{e}", args.against)))?;
     print!("{}", report(model, &args.against, points.len(), &outcomes));
     let differ = outcomes.iter().filter(|o| !o.agrees()).count();
@@ -431,7 +431,14 @@ fn values_by_name(model: &dyn Model, u_names: &[String], point: &Point) -> HashM
 /// Compares every equation of `text` with `model` at `points`. `Err` is a
 /// located message (`LINE:COLUMN: ...`) for a file that does not parse or
 /// names something the model does not have.
+///
+/// Runs on a deep stack (`costate_codegen::model::deep`): a transcription may
+/// be as long and as deeply nested as a model.
 pub fn verify(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Outcome>, String> {
+    costate_codegen::model::deep::with_deep_stack(|| verify_here(model, text, points))
+}
+
+fn verify_here(model: &dyn Model, text: &str, points: &[Point]) -> Result<Vec<Outcome>, String> {
     let statements = parse_transcription(text).map_err(|e| e.to_string())?;
     let mut ns = Namespace::new(format!("model {}", model.name()));
     let mut g = Graph::new();
@@ -709,6 +716,19 @@ mod tests {
         let o = verify(model(), text, &points).unwrap();
         let agree: Vec<bool> = o.iter().map(Outcome::agrees).collect();
         assert_eq!(agree, [true, false, true, true, true], "{o:?}");
+    }
+
+    /// A transcription as long and as deep as the largest models compiles
+    /// does not crash the command.
+    #[test]
+    fn long_and_deep_transcriptions_are_compared() {
+        let points = sample_points(model(), 2);
+        let sum = vec!["mu/20000"; 20_000].join(" + ");
+        let deep = format!("{}-mu{}", "(".repeat(5000), ")".repeat(5000));
+        let text = format!("lambda' = -({sum});\nlambda' = {deep};\nlambda' = {deep} + mu;");
+        let o = verify(model(), &text, &points).unwrap();
+        let agree: Vec<bool> = o.iter().map(Outcome::agrees).collect();
+        assert_eq!(agree, [true, true, false], "{o:?}");
     }
 
     #[test]
