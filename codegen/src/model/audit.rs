@@ -227,6 +227,10 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     text.push('\n');
     text.push_str(&declared);
     text.push('\n');
+    if let Some(vector) = super::vector_form::vector_form(m) {
+        text.push_str(&vector);
+        text.push('\n');
+    }
     text.push_str(&listing.text);
     text.push('\n');
     text.push_str(&ops);

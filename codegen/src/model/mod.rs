@@ -36,6 +36,7 @@ mod shapes;
 pub mod spec;
 pub mod transcription;
 pub mod validate;
+pub mod vector_form;
 
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,428 @@
+//! The canonical equations as the papers write them, for models declared with
+//! 3-vectors: `mu' = gm lambda/|r|^3 - 3 gm (lambda . r) r/|r|^5`.
+//!
+//! A derivation at the vector level, beside the scalar one that the emitted
+//! code comes from (and used only for the audit text). A vector expression is
+//! a sum of scalar coefficients times vector leaves (declared vectors and
+//! cross products of two of them); a scalar expression is a sum of monomials,
+//! a number times powers of atoms (scalar names, `|v|`, `(u . w)`,
+//! `(z . (p x q))`). The gradient of such a scalar with respect to a declared
+//! vector `x` follows from `grad |x| = x/|x|`, `grad (x . w) = w`,
+//! `grad (z . (x x q)) = q x z` and the product and power rules; like terms are
+//! collected. Models whose Hamiltonian needs anything else (a component `v[0]`,
+//! `sin`, a vector literal, a division by a sum) get no vector form: the scalar
+//! listing stands alone.
+
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+use super::spec::{BinOp, Expr, Shape};
+use super::validate::Checked;
+
+/// A scalar factor.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+enum Atom {
+    Name(String),
+    Norm(String),
+    /// Sorted pair.
+    Dot(String, String),
+    /// `z . (p x q)`.
+    Triple(String, String, String),
+}
+
+/// A number times powers of atoms.
+type Monomial = BTreeMap<Atom, i32>;
+
+/// A sum of monomials with their numeric coefficients.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Poly(Vec<(f64, Monomial)>);
+
+/// A vector leaf.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+enum Leaf {
+    Name(String),
+    Cross(String, String),
+}
+
+/// A sum of coefficients times leaves.
+#[derive(Debug, Clone, Default)]
+struct VSum(Vec<(Poly, Leaf)>);
+
+impl Poly {
+    fn constant(c: f64) -> Poly {
+        if c == 0.0 {
+            Poly::default()
+        } else {
+            Poly(vec![(c, Monomial::new())])
+        }
+    }
+    fn atom(a: Atom) -> Poly {
+        Poly(vec![(1.0, Monomial::from([(a, 1)]))])
+    }
+    fn add(mut self, o: &Poly) -> Poly {
+        for (c, m) in &o.0 {
+            match self.0.iter_mut().find(|(_, m2)| m2 == m) {
+                Some(t) => t.0 += c,
+                None => self.0.push((*c, m.clone())),
+            }
+        }
+        self.0.retain(|(c, _)| *c != 0.0);
+        self
+    }
+    fn scale(&self, k: f64) -> Poly {
+        Poly(self.0.iter().map(|(c, m)| (c * k, m.clone())).collect()).add(&Poly::default())
+    }
+    fn mul(&self, o: &Poly) -> Poly {
+        let mut out = Poly::default();
+        for (c1, m1) in &self.0 {
+            for (c2, m2) in &o.0 {
+                let mut m = m1.clone();
+                for (a, e) in m2 {
+                    *m.entry(a.clone()).or_insert(0) += e;
+                }
+                m.retain(|_, e| *e != 0);
+                out = out.add(&Poly(vec![(c1 * c2, m)]));
+            }
+        }
+        out
+    }
+    /// `self^n` for a single monomial (any integer n) or n >= 0.
+    fn powi(&self, n: i32) -> Option<Poly> {
+        if let [(c, m)] = self.0.as_slice() {
+            let m = m.iter().map(|(a, e)| (a.clone(), e * n)).collect();
+            return Some(Poly(vec![(c.powi(n), m)]));
+        }
+        if n < 0 {
+            return None;
+        }
+        let mut out = Poly::constant(1.0);
+        for _ in 0..n {
+            out = out.mul(self);
+        }
+        Some(out)
+    }
+}
+
+impl VSum {
+    fn add(mut self, o: &VSum) -> VSum {
+        for (p, l) in &o.0 {
+            match self.0.iter_mut().find(|(_, l2)| l2 == l) {
+                Some(t) => t.0 = t.0.clone().add(p),
+                None => self.0.push((p.clone(), l.clone())),
+            }
+        }
+        self.0.retain(|(p, _)| !p.0.is_empty());
+        self
+    }
+    fn scale(&self, s: &Poly) -> VSum {
+        VSum(self.0.iter().map(|(p, l)| (p.mul(s), l.clone())).collect()).add(&VSum::default())
+    }
+}
+
+/// Converts the model's expressions, `let`s inlined.
+struct Converter<'a> {
+    m: &'a Checked<'a>,
+}
+
+enum Value {
+    S(Poly),
+    V(VSum),
+}
+
+impl Converter<'_> {
+    fn shape_of(&self, name: &str) -> Option<Shape> {
+        self.m.names.get(name).map(|e| e.shape)
+    }
+
+    fn let_value(&self, name: &str) -> Option<&Expr> {
+        self.m
+            .lets
+            .iter()
+            .find(|l| l.name.text == name)
+            .map(|l| l.value)
+    }
+
+    fn leaf_name(&self, e: &Expr) -> Option<String> {
+        match e {
+            Expr::Name(n) if self.let_value(&n.text).is_none() => Some(n.text.clone()),
+            _ => None,
+        }
+    }
+
+    fn value(&self, e: &Expr) -> Option<Value> {
+        Some(match e {
+            Expr::Number { value, .. } => Value::S(Poly::constant(*value)),
+            Expr::Name(n) => {
+                if let Some(v) = self.let_value(&n.text) {
+                    return self.value(v);
+                }
+                match self.shape_of(&n.text)? {
+                    Shape::Scalar => Value::S(Poly::atom(Atom::Name(n.text.clone()))),
+                    Shape::Vector3 => Value::V(VSum(vec![(
+                        Poly::constant(1.0),
+                        Leaf::Name(n.text.clone()),
+                    )])),
+                }
+            }
+            Expr::Neg { arg, .. } => match self.value(arg)? {
+                Value::S(p) => Value::S(p.scale(-1.0)),
+                Value::V(v) => Value::V(v.scale(&Poly::constant(-1.0))),
+            },
+            Expr::Binary { op, lhs, rhs, .. } => {
+                let (a, b) = (self.value(lhs)?, self.value(rhs)?);
+                match (op, a, b) {
+                    (BinOp::Add, Value::S(a), Value::S(b)) => Value::S(a.add(&b)),
+                    (BinOp::Sub, Value::S(a), Value::S(b)) => Value::S(a.add(&b.scale(-1.0))),
+                    (BinOp::Add, Value::V(a), Value::V(b)) => Value::V(a.add(&b)),
+                    (BinOp::Sub, Value::V(a), Value::V(b)) => {
+                        Value::V(a.add(&b.scale(&Poly::constant(-1.0))))
+                    }
+                    (BinOp::Mul, Value::S(a), Value::S(b)) => Value::S(a.mul(&b)),
+                    (BinOp::Mul, Value::S(s), Value::V(v))
+                    | (BinOp::Mul, Value::V(v), Value::S(s)) => Value::V(v.scale(&s)),
+                    (BinOp::Div, Value::S(a), Value::S(b)) => Value::S(a.mul(&b.powi(-1)?)),
+                    (BinOp::Div, Value::V(v), Value::S(b)) => Value::V(v.scale(&b.powi(-1)?)),
+                    (BinOp::Pow, Value::S(a), Value::S(b)) => {
+                        let [(n, m)] = b.0.as_slice() else {
+                            return None;
+                        };
+                        if !m.is_empty() || n.fract() != 0.0 {
+                            return None;
+                        }
+                        Value::S(a.powi(*n as i32)?)
+                    }
+                    _ => return None,
+                }
+            }
+            Expr::Call { func, args, .. } => match (func.text.as_str(), args.as_slice()) {
+                ("norm", [x]) => Value::S(Poly::atom(Atom::Norm(self.leaf_name(x)?))),
+                ("unit", [x]) => {
+                    let x = self.leaf_name(x)?;
+                    Value::V(VSum(vec![(
+                        Poly::atom(Atom::Norm(x.clone())).powi(-1)?,
+                        Leaf::Name(x),
+                    )]))
+                }
+                ("cross", [p, q]) => {
+                    let (p, q) = (self.leaf_name(p)?, self.leaf_name(q)?);
+                    Value::V(VSum(vec![(Poly::constant(1.0), Leaf::Cross(p, q))]))
+                }
+                ("dot", [u, w]) => {
+                    let (Value::V(u), Value::V(w)) = (self.value(u)?, self.value(w)?) else {
+                        return None;
+                    };
+                    let mut out = Poly::default();
+                    for (a, lu) in &u.0 {
+                        for (b, lw) in &w.0 {
+                            let atom = match (lu, lw) {
+                                (Leaf::Name(x), Leaf::Name(y)) => {
+                                    let (x, y) = if x <= y { (x, y) } else { (y, x) };
+                                    Atom::Dot(x.clone(), y.clone())
+                                }
+                                (Leaf::Name(z), Leaf::Cross(p, q))
+                                | (Leaf::Cross(p, q), Leaf::Name(z)) => {
+                                    Atom::Triple(z.clone(), p.clone(), q.clone())
+                                }
+                                _ => return None,
+                            };
+                            out = out.add(&a.mul(b).mul(&Poly::atom(atom)));
+                        }
+                    }
+                    Value::S(out)
+                }
+                _ => return None,
+            },
+            _ => return None,
+        })
+    }
+}
+
+/// Gradient of an atom with respect to the declared vector `x`.
+fn grad_atom(a: &Atom, x: &str) -> VSum {
+    let one = || Poly::constant(1.0);
+    let leaf = |n: &str| Leaf::Name(n.to_owned());
+    match a {
+        Atom::Name(_) => VSum::default(),
+        Atom::Norm(v) if v == x => VSum(vec![(
+            Poly::atom(Atom::Norm(x.to_owned()))
+                .powi(-1)
+                .unwrap_or_default(),
+            leaf(x),
+        )]),
+        Atom::Norm(_) => VSum::default(),
+        Atom::Dot(u, w) => {
+            let mut out = VSum::default();
+            if u == x {
+                out = out.add(&VSum(vec![(one(), leaf(w))]));
+            }
+            if w == x {
+                out = out.add(&VSum(vec![(one(), leaf(u))]));
+            }
+            out
+        }
+        // z . (p x q) = p . (q x z) = q . (z x p)
+        Atom::Triple(z, p, q) => {
+            let mut out = VSum::default();
+            if z == x {
+                out = out.add(&VSum(vec![(one(), Leaf::Cross(p.clone(), q.clone()))]));
+            }
+            if p == x {
+                out = out.add(&VSum(vec![(one(), Leaf::Cross(q.clone(), z.clone()))]));
+            }
+            if q == x {
+                out = out.add(&VSum(vec![(one(), Leaf::Cross(z.clone(), p.clone()))]));
+            }
+            out
+        }
+    }
+}
+
+/// Gradient of a polynomial with respect to the declared vector `x`.
+fn grad(p: &Poly, x: &str) -> VSum {
+    let mut out = VSum::default();
+    for (c, m) in &p.0 {
+        for (a, e) in m {
+            let g = grad_atom(a, x);
+            if g.0.is_empty() {
+                continue;
+            }
+            let mut rest = m.clone();
+            *rest.entry(a.clone()).or_insert(0) -= 1;
+            rest.retain(|_, e| *e != 0);
+            out = out.add(&g.scale(&Poly(vec![(c * f64::from(*e), rest)])));
+        }
+    }
+    out
+}
+
+/// Derivative with respect to the scalar name `x`.
+fn derivative(p: &Poly, x: &str) -> Poly {
+    let mut out = Poly::default();
+    for (c, m) in &p.0 {
+        let a = Atom::Name(x.to_owned());
+        if let Some(&e) = m.get(&a) {
+            let mut rest = m.clone();
+            *rest.entry(a).or_insert(0) -= 1;
+            rest.retain(|_, e| *e != 0);
+            out = out.add(&Poly(vec![(c * f64::from(e), rest)]));
+        }
+    }
+    out
+}
+
+fn atom_text(a: &Atom) -> String {
+    match a {
+        Atom::Name(n) => n.clone(),
+        Atom::Norm(v) => format!("|{v}|"),
+        Atom::Dot(u, w) => format!("({u} . {w})"),
+        Atom::Triple(z, p, q) => format!("({z} . ({p} x {q}))"),
+    }
+}
+
+fn power_text(a: &Atom, e: i32) -> String {
+    if e == 1 {
+        atom_text(a)
+    } else {
+        format!("{}^{e}", atom_text(a))
+    }
+}
+
+/// `c a b v/(d e)` for one term; `vector` is the leaf, if any. Returns the
+/// sign separately.
+fn term_text(c: f64, m: &Monomial, vector: Option<&str>) -> (bool, String) {
+    let negative = c < 0.0;
+    let mut num: Vec<String> = Vec::new();
+    let a = c.abs();
+    if a != 1.0 || (m.values().all(|e| *e < 0) && vector.is_none()) {
+        num.push(format!("{a}"));
+    }
+    for (atom, e) in m.iter().filter(|(_, e)| **e > 0) {
+        num.push(power_text(atom, *e));
+    }
+    if let Some(v) = vector {
+        num.push(v.to_owned());
+    }
+    let den: Vec<String> = m
+        .iter()
+        .filter(|(_, e)| **e < 0)
+        .map(|(atom, e)| power_text(atom, -e))
+        .collect();
+    let mut s = num.join(" ");
+    if s.is_empty() {
+        s = "1".into();
+    }
+    if !den.is_empty() {
+        s = if den.len() == 1 {
+            format!("{s}/{}", den[0])
+        } else {
+            format!("{s}/({})", den.join(" "))
+        };
+    }
+    (negative, s)
+}
+
+fn join_terms(terms: Vec<(bool, String)>) -> String {
+    if terms.is_empty() {
+        return "0".into();
+    }
+    let mut s = String::new();
+    for (k, (neg, t)) in terms.into_iter().enumerate() {
+        match (k, neg) {
+            (0, true) => s += &format!("-{t}"),
+            (0, false) => s += &t,
+            (_, true) => s += &format!(" - {t}"),
+            (_, false) => s += &format!(" + {t}"),
+        }
+    }
+    s
+}
+
+fn poly_text(p: &Poly) -> String {
+    join_terms(p.0.iter().map(|(c, m)| term_text(*c, m, None)).collect())
+}
+
+fn vsum_text(v: &VSum) -> String {
+    let mut terms = Vec::new();
+    for (p, leaf) in &v.0 {
+        let l = match leaf {
+            Leaf::Name(n) => n.clone(),
+            Leaf::Cross(p, q) => format!("({p} x {q})"),
+        };
+        for (c, m) in &p.0 {
+            terms.push(term_text(*c, m, Some(&l)));
+        }
+    }
+    join_terms(terms)
+}
+
+/// The section of the audit, or `None` for a model without a vector state or
+/// whose Hamiltonian is outside what this derivation handles.
+pub fn vector_form(m: &Checked) -> Option<String> {
+    if !m.states.iter().any(|s| s.shape == Shape::Vector3) {
+        return None;
+    }
+    let conv = Converter { m };
+    let Value::S(h) = conv.value(m.hamiltonian)? else {
+        return None;
+    };
+    let mut out = String::from(
+        "Canonical equations in vector form, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
+    );
+    let rows = |var: &str, shape: Shape, sign: f64| match shape {
+        Shape::Vector3 => vsum_text(&grad(&h, var).scale(&Poly::constant(sign))),
+        Shape::Scalar => poly_text(&derivative(&h, var).scale(sign)),
+    };
+    for s in &m.states {
+        let rate = rows(&s.costate.text, s.shape, 1.0);
+        let _ = writeln!(out, "  {}' = {rate}", s.name.text);
+    }
+    for s in &m.states {
+        let rate = rows(&s.name.text, s.shape, -1.0);
+        let _ = writeln!(out, "  {}' = {rate}", s.costate.text);
+    }
+    let _ = writeln!(
+        out,
+        "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
+    );
+    Some(out)
+}

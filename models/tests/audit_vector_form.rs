@@ -1,0 +1,80 @@
+//! `costate audit` prints the canonical equations of the models declared with
+//! 3-vectors as vector equations, the way TN D-5117 and TM X-67886 print them,
+//! so that a reader can hold them against (2a)-(3c), (B1) and (B1)-(B3) term
+//! by term.
+
+use costate_models::registry;
+
+fn vector_section(model: &str) -> String {
+    let text = registry::find(model).unwrap().audit_text().unwrap();
+    let start = text
+        .find("Canonical equations in vector form")
+        .unwrap_or_else(|| panic!("{model}: no vector form in\n{text}"));
+    let rest = &text[start..];
+    rest[..rest.find("\n\n").unwrap_or(rest.len())].to_string()
+}
+
+fn assert_rows(model: &str, rows: &[&str]) {
+    let section = vector_section(model);
+    for row in rows {
+        assert!(
+            section.lines().any(|l| l.trim() == *row),
+            "{model}: no row `{row}` in\n{section}"
+        );
+    }
+}
+
+#[test]
+fn tn_d5117_launch_arcs_print_2a_to_3c_and_b1() {
+    // (2a), (2b), (3a), (3b) = (B1); the mu' terms of (3b) in the derivation's order.
+    let b1 = [
+        "r' = v",
+        "v' = -gm r/|r|^3 + a f",
+        "mu' = -3 gm (lambda . r) r/|r|^5 + gm lambda/|r|^3",
+        "lambda' = -mu",
+    ];
+    for model in [
+        "launch_singular_free",
+        "launch_singular_planar",
+        "launch_regular_planar",
+        "launch_regular_free",
+    ] {
+        assert_rows(model, &b1);
+    }
+    // (2c) and (3c) with rho = 0 on the arcs that integrate f.
+    for model in ["launch_regular_planar", "launch_regular_free"] {
+        assert_rows(
+            model,
+            &["f' = (omega x f)", "sigma' = -a lambda - (sigma x omega)"],
+        );
+    }
+}
+
+#[test]
+fn tm_x67886_space_tug_prints_b1_and_b3() {
+    assert_rows(
+        "space_tug",
+        &[
+            "v' = -gm r/|r|^3 + beta c u f/m",
+            "r' = v",
+            "m' = -beta u",
+            "tau' = 1",
+            "lambda' = -mu",
+            "mu' = -3 gm (lambda . r) r/|r|^5 + gm lambda/|r|^3",
+            "sigma' = beta c u (f . lambda)/m^2",
+            "rho' = 0",
+        ],
+    );
+}
+
+#[test]
+fn scalar_models_have_no_vector_form() {
+    for model in ["polar_mass", "polar_veubeke", "orbital_veubeke"] {
+        let text = registry::find(model).unwrap().audit_text().unwrap();
+        assert!(!text.contains("in vector form"), "{model}");
+        assert!(
+            text.contains("Canonical equations, controls held fixed"),
+            "{model}"
+        );
+    }
+}
