@@ -78,3 +78,41 @@ fn scalar_models_have_no_vector_form() {
         );
     }
 }
+
+fn block_section(model: &str) -> String {
+    let text = registry::find(model).unwrap().audit_text().unwrap();
+    let start = text
+        .find("Closed-loop Jacobian by blocks")
+        .unwrap_or_else(|| panic!("{model}: no Jacobian blocks in\n{text}"));
+    let rest = &text[start..];
+    rest[..rest.find("\n\n").unwrap_or(rest.len())].to_string()
+}
+
+/// (B2) of TN D-5117 by blocks, with the phase-4 delta f printed after (B11):
+/// `a (I - f f^T)/|lambda|` with f = lambda/|lambda|, and the `-15 Gm/r^7` term.
+#[test]
+fn launch_singular_free_jacobian_blocks_are_b2() {
+    let blocks = block_section("launch_singular_free");
+    for row in [
+        "d(v')/d(r) = 3 gm r r^T/|r|^5 - gm I/|r|^3",
+        "d(v')/d(lambda) = -a lambda lambda^T/|lambda|^3 + a I/|lambda|",
+        "d(mu')/d(r) = 15 gm (lambda . r) r r^T/|r|^7 - 3 gm r lambda^T/|r|^5 - 3 gm (lambda . r) I/|r|^5 - 3 gm lambda r^T/|r|^5",
+        "d(mu')/d(lambda) = -3 gm r r^T/|r|^5 + gm I/|r|^3",
+        "d(lambda')/d(mu) = -I",
+        "d(r')/d(v) = I",
+    ] {
+        assert!(blocks.lines().any(|l| l.trim() == row), "no `{row}` in\n{blocks}");
+    }
+    assert_eq!(blocks.lines().count(), 7, "{blocks}");
+}
+
+#[test]
+fn space_tug_sigma_rate_block_simplifies_lambda_dot_lambda() {
+    let blocks = block_section("space_tug");
+    assert!(
+        blocks
+            .lines()
+            .any(|l| l.trim() == "d(sigma')/d(lambda) = (beta c u lambda/(m^2 |lambda|))^T"),
+        "{blocks}"
+    );
+}

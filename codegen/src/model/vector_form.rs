@@ -119,9 +119,95 @@ impl VSum {
     }
 }
 
+/// A 3x3 matrix leaf.
+#[derive(Debug, Clone, PartialEq, Eq)]
+enum MLeaf {
+    Identity,
+    /// `a b^T`
+    Outer(Leaf, Leaf),
+    /// `[q x]`, the matrix of `w -> q x w`.
+    Skew(String),
+}
+
+/// A sum of coefficients times matrix leaves.
+#[derive(Debug, Clone, Default)]
+struct MSum(Vec<(Poly, MLeaf)>);
+
+impl MSum {
+    fn add(mut self, o: &MSum) -> MSum {
+        for (p, l) in &o.0 {
+            match self.0.iter_mut().find(|(_, l2)| l2 == l) {
+                Some(t) => t.0 = t.0.clone().add(p),
+                None => self.0.push((p.clone(), l.clone())),
+            }
+        }
+        self.0.retain(|(p, _)| !p.0.is_empty());
+        self
+    }
+}
+
+/// `d v / d x` of a vector with respect to the declared vector `x`.
+fn jacobian(v: &VSum, x: &str) -> MSum {
+    let mut out = MSum::default();
+    for (p, leaf) in &v.0 {
+        // leaf (grad p)^T
+        for (g, gl) in &grad(p, x).0 {
+            out = out.add(&MSum(vec![(
+                g.clone(),
+                MLeaf::Outer(leaf.clone(), gl.clone()),
+            )]));
+        }
+        // p d(leaf)/dx
+        let d = match leaf {
+            Leaf::Name(n) if n == x => Some((p.clone(), MLeaf::Identity)),
+            // d(x x q)/dx = -[q x], d(q x x)/dx = [q x]
+            Leaf::Cross(a, q) if a == x => Some((p.scale(-1.0), MLeaf::Skew(q.clone()))),
+            Leaf::Cross(q, b) if b == x => Some((p.clone(), MLeaf::Skew(q.clone()))),
+            _ => None,
+        };
+        if let Some(t) = d {
+            out = out.add(&MSum(vec![t]));
+        }
+    }
+    out
+}
+
+/// `d v / d x` with respect to a scalar name.
+fn vderivative(v: &VSum, x: &str) -> VSum {
+    let mut out = VSum::default();
+    for (p, leaf) in &v.0 {
+        out = out.add(&VSum(vec![(derivative(p, x), leaf.clone())]));
+    }
+    out
+}
+
+fn leaf_text(l: &Leaf) -> String {
+    match l {
+        Leaf::Name(n) => n.clone(),
+        Leaf::Cross(p, q) => format!("({p} x {q})"),
+    }
+}
+
+fn msum_text(m: &MSum) -> String {
+    let mut terms = Vec::new();
+    for (p, leaf) in &m.0 {
+        let l = match leaf {
+            MLeaf::Identity => "I".to_string(),
+            MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
+            MLeaf::Skew(q) => format!("[{q} x]"),
+        };
+        for (c, mono) in &p.0 {
+            terms.push(term_text(*c, mono, Some(&l)));
+        }
+    }
+    join_terms(terms)
+}
+
 /// Converts the model's expressions, `let`s inlined.
 struct Converter<'a> {
     m: &'a Checked<'a>,
+    /// Whether controls stand for their laws (closed loop) or for themselves.
+    closed: bool,
 }
 
 enum Value {
@@ -143,8 +229,11 @@ impl Converter<'_> {
     }
 
     fn leaf_name(&self, e: &Expr) -> Option<String> {
+        let is_law = |n: &str| self.closed && self.m.controls.iter().any(|c| c.name.text == n);
         match e {
-            Expr::Name(n) if self.let_value(&n.text).is_none() => Some(n.text.clone()),
+            Expr::Name(n) if self.let_value(&n.text).is_none() && !is_law(&n.text) => {
+                Some(n.text.clone())
+            }
             _ => None,
         }
     }
@@ -155,6 +244,11 @@ impl Converter<'_> {
             Expr::Name(n) => {
                 if let Some(v) = self.let_value(&n.text) {
                     return self.value(v);
+                }
+                if self.closed {
+                    if let Some(c) = self.m.controls.iter().find(|c| c.name.text == n.text) {
+                        return self.value(c.value);
+                    }
                 }
                 match self.shape_of(&n.text)? {
                     Shape::Scalar => Value::S(Poly::atom(Atom::Name(n.text.clone()))),
@@ -215,6 +309,12 @@ impl Converter<'_> {
                     for (a, lu) in &u.0 {
                         for (b, lw) in &w.0 {
                             let atom = match (lu, lw) {
+                                (Leaf::Name(x), Leaf::Name(y)) if x == y => {
+                                    out = out.add(
+                                        &a.mul(b).mul(&Poly::atom(Atom::Norm(x.clone())).powi(2)?),
+                                    );
+                                    continue;
+                                }
                                 (Leaf::Name(x), Leaf::Name(y)) => {
                                     let (x, y) = if x <= y { (x, y) } else { (y, x) };
                                     Atom::Dot(x.clone(), y.clone())
@@ -401,7 +501,7 @@ pub fn vector_form(m: &Checked) -> Option<String> {
     if !m.states.iter().any(|s| s.shape == Shape::Vector3) {
         return None;
     }
-    let conv = Converter { m };
+    let conv = Converter { m, closed: false };
     let Value::S(h) = conv.value(m.hamiltonian)? else {
         return None;
     };
@@ -424,5 +524,166 @@ pub fn vector_form(m: &Checked) -> Option<String> {
         out,
         "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
     );
+    if let Some(blocks) = jacobian_blocks(m) {
+        out.push('\n');
+        out.push_str(&blocks);
+    }
+    Some(out)
+}
+
+/// The closed-loop Jacobian by blocks, `d(v')/d(lambda) = ...`: the rates with
+/// the controls held fixed, then the laws substituted into the rates (not into
+/// H, whose derivative would gain `dH/du du/dx`), differentiated by block.
+fn jacobian_blocks(m: &Checked) -> Option<String> {
+    let conv = Converter { m, closed: true };
+    let Value::S(h_open) = (Converter { m, closed: false }).value(m.hamiltonian)? else {
+        return None;
+    };
+    for c in &m.controls {
+        conv.value(c.value)?;
+    }
+    let substitute = |v: Value| -> Option<Value> {
+        Some(match v {
+            Value::S(p) => Value::S(subst_poly(&p, &conv)?),
+            Value::V(s) => Value::V(subst_vsum(&s, &conv)?),
+        })
+    };
+    let mut vars: Vec<(String, Shape)> = Vec::new();
+    let mut rates: Vec<(String, Value)> = Vec::new();
+    for s in &m.states {
+        vars.push((s.name.text.clone(), s.shape));
+        let open = match s.shape {
+            Shape::Vector3 => Value::V(grad(&h_open, &s.costate.text)),
+            Shape::Scalar => Value::S(derivative(&h_open, &s.costate.text)),
+        };
+        rates.push((format!("{}'", s.name.text), substitute(open)?));
+    }
+    for s in &m.states {
+        vars.push((s.costate.text.clone(), s.shape));
+        let open = match s.shape {
+            Shape::Vector3 => Value::V(grad(&h_open, &s.name.text).scale(&Poly::constant(-1.0))),
+            Shape::Scalar => Value::S(derivative(&h_open, &s.name.text).scale(-1.0)),
+        };
+        rates.push((format!("{}'", s.costate.text), substitute(open)?));
+    }
+    let mut out = String::from(
+        "Closed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n",
+    );
+    for (row, rate) in &rates {
+        for (var, shape) in &vars {
+            let text = match (rate, shape) {
+                (Value::V(v), Shape::Vector3) => msum_text(&jacobian(v, var)),
+                (Value::V(v), Shape::Scalar) => vsum_text(&vderivative(v, var)),
+                (Value::S(p), Shape::Vector3) => {
+                    let g = vsum_text(&grad(p, var));
+                    if g == "0" {
+                        g
+                    } else {
+                        format!("({g})^T")
+                    }
+                }
+                (Value::S(p), Shape::Scalar) => poly_text(&derivative(p, var)),
+            };
+            if text != "0" {
+                let _ = writeln!(out, "  d({row})/d({var}) = {text}");
+            }
+        }
+    }
+    Some(out)
+}
+
+/// The value of control `name` under its law, if `name` is a control.
+fn law(conv: &Converter, name: &str) -> Option<Option<Value>> {
+    let c = conv.m.controls.iter().find(|c| c.name.text == name)?;
+    Some(conv.value(c.value))
+}
+
+/// A named leaf, or the law of the control it names.
+fn leaf_value(conv: &Converter, n: &str) -> Option<VSum> {
+    match law(conv, n) {
+        Some(Some(Value::V(v))) => Some(v),
+        Some(_) => None,
+        None => Some(VSum(vec![(Poly::constant(1.0), Leaf::Name(n.to_owned()))])),
+    }
+}
+
+fn subst_monomial(c: f64, m: &Monomial, conv: &Converter) -> Option<Poly> {
+    let mut out = Poly::constant(c);
+    for (a, e) in m {
+        let factor = match a {
+            Atom::Name(n) => match law(conv, n) {
+                Some(Some(Value::S(p))) => p,
+                Some(_) => return None,
+                None => Poly::atom(a.clone()),
+            },
+            Atom::Norm(v) => match law(conv, v) {
+                Some(_) => return None,
+                None => Poly::atom(a.clone()),
+            },
+            Atom::Dot(u, w) => {
+                if law(conv, u).is_none() && law(conv, w).is_none() {
+                    Poly::atom(a.clone())
+                } else {
+                    dot(&leaf_value(conv, u)?, &leaf_value(conv, w)?)?
+                }
+            }
+            Atom::Triple(z, p, q) => {
+                if [z, p, q].iter().any(|n| law(conv, n).is_some()) {
+                    return None;
+                }
+                Poly::atom(a.clone())
+            }
+        };
+        out = out.mul(&factor.powi(*e)?);
+    }
+    Some(out)
+}
+
+fn subst_poly(p: &Poly, conv: &Converter) -> Option<Poly> {
+    let mut out = Poly::default();
+    for (c, m) in &p.0 {
+        out = out.add(&subst_monomial(*c, m, conv)?);
+    }
+    Some(out)
+}
+
+fn subst_vsum(v: &VSum, conv: &Converter) -> Option<VSum> {
+    let mut out = VSum::default();
+    for (p, leaf) in &v.0 {
+        let p = subst_poly(p, conv)?;
+        let l = match leaf {
+            Leaf::Name(n) => leaf_value(conv, n)?,
+            Leaf::Cross(a, b) => {
+                if law(conv, a).is_some() || law(conv, b).is_some() {
+                    return None;
+                }
+                VSum(vec![(Poly::constant(1.0), leaf.clone())])
+            }
+        };
+        out = out.add(&l.scale(&p));
+    }
+    Some(out)
+}
+
+/// `u . w` of two vector sums of named leaves.
+fn dot(u: &VSum, w: &VSum) -> Option<Poly> {
+    let mut out = Poly::default();
+    for (a, lu) in &u.0 {
+        for (b, lw) in &w.0 {
+            let atom = match (lu, lw) {
+                // x . x = |x|^2
+                (Leaf::Name(x), Leaf::Name(y)) if x == y => {
+                    out = out.add(&a.mul(b).mul(&Poly::atom(Atom::Norm(x.clone())).powi(2)?));
+                    continue;
+                }
+                (Leaf::Name(x), Leaf::Name(y)) => {
+                    let (x, y) = if x <= y { (x, y) } else { (y, x) };
+                    Atom::Dot(x.clone(), y.clone())
+                }
+                _ => return None,
+            };
+            out = out.add(&a.mul(b).mul(&Poly::atom(atom)));
+        }
+    }
     Some(out)
 }
