@@ -114,8 +114,9 @@ pub fn report(model: &dyn Model, file: &str, points: usize, outcomes: &[Outcome]
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "verify {} against {file} at {points} points (agree: relative difference <= {TOLERANCE:e})",
-        model.name()
+        "verify {} against {file} at {points} point{} (agree: relative difference <= {TOLERANCE:e})",
+        model.name(),
+        if points == 1 { "" } else { "s" }
     );
     let width = outcomes.iter().map(|o| o.title.len()).max().unwrap_or(0);
     for o in outcomes {
