@@ -78,6 +78,12 @@ fn every_latex_audit_is_a_well_formed_document() {
     let orbital = latex("orbital_veubeke");
     assert!(orbital.contains("\\Lambda_{\\theta}") && orbital.contains("\\sin\\psi"));
     assert!(!orbital.contains("\\mathrm{cap}"));
+    // The vector form, typeset: (3b) and the (B2) block of TN D-5117.
+    let launch = latex("launch_singular_free");
+    assert!(launch.contains(
+        "\\dot{\\mu} &= -\\frac{3\\,\\mathrm{gm}\\,(\\lambda \\cdot r)\\,r}{\\lvert r\\rvert^{5}} + \\frac{\\mathrm{gm}\\,\\lambda}{\\lvert r\\rvert^{3}}"
+    ), "{launch}");
+    assert!(launch.contains("\\frac{\\partial \\dot{v}}{\\partial \\lambda} &= "));
     let polar = latex("polar_veubeke");
     assert!(polar.contains("\\lambda_{u_{r}}") && polar.contains("\\lambda_{u_{\\theta}}"));
 }

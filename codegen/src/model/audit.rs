@@ -227,8 +227,9 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     text.push('\n');
     text.push_str(&declared);
     text.push('\n');
-    if let Some(vector) = super::vector_form::vector_form(m) {
-        text.push_str(&vector);
+    let vector = super::vector_form::vector_form(m);
+    if let Some(v) = &vector {
+        text.push_str(&v.text);
         text.push('\n');
     }
     text.push_str(&listing.text);
@@ -240,6 +241,10 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         header: &header,
         declared: &declared,
         sections: &[
+            (
+                "Canonical equations in vector form, controls held fixed",
+                vector.map(|v| v.latex).unwrap_or_default(),
+            ),
             (
                 "Canonical equations, controls held fixed",
                 open.to_latex(
@@ -322,6 +327,8 @@ fn latex_document(p: &LatexParts) -> String {
             continue;
         }
         out += &format!("\\subsection*{{{title}}}\n");
+        // `aligned` blocks of the scalar listings become `align*`, which may
+        // break across pages; the vector form is already `align*`.
         out += &block
             .replace("\\begin{aligned}", "\\begin{align*}")
             .replace("\\end{aligned}", "\\end{align*}");

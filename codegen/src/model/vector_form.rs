@@ -18,6 +18,7 @@ use std::fmt::Write;
 
 use super::spec::{BinOp, Expr, Shape};
 use super::validate::Checked;
+use crate::print::latex_name;
 
 /// A scalar factor.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -182,9 +183,10 @@ fn vderivative(v: &VSum, x: &str) -> VSum {
 }
 
 fn leaf_text(l: &Leaf) -> String {
-    match l {
-        Leaf::Name(n) => n.clone(),
-        Leaf::Cross(p, q) => format!("({p} x {q})"),
+    match (l, tex()) {
+        (Leaf::Name(n), _) => name_text(n),
+        (Leaf::Cross(p, q), false) => format!("({p} x {q})"),
+        (Leaf::Cross(p, q), true) => format!("({} \\times {})", name_text(p), name_text(q)),
     }
 }
 
@@ -193,7 +195,9 @@ fn msum_text(m: &MSum) -> String {
     for (p, leaf) in &m.0 {
         let l = match leaf {
             MLeaf::Identity => "I".to_string(),
+            MLeaf::Outer(a, b) if tex() => format!("{}\\, {}^{{T}}", leaf_text(a), leaf_text(b)),
             MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
+            MLeaf::Skew(q) if tex() => format!("[{}]_{{\\times}}", name_text(q)),
             MLeaf::Skew(q) => format!("[{q} x]"),
         };
         for (c, mono) in &p.0 {
@@ -410,18 +414,51 @@ fn derivative(p: &Poly, x: &str) -> Poly {
     out
 }
 
+thread_local! {
+    /// Whether the printers below write LaTeX (set by [`in_latex`]).
+    static TEX: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn tex() -> bool {
+    TEX.with(|t| t.get())
+}
+
+/// Runs `f` with the printers writing LaTeX.
+fn in_latex<R>(f: impl FnOnce() -> R) -> R {
+    TEX.with(|t| t.set(true));
+    let r = f();
+    TEX.with(|t| t.set(false));
+    r
+}
+
+fn name_text(n: &str) -> String {
+    if tex() {
+        latex_name(n)
+    } else {
+        n.to_owned()
+    }
+}
+
 fn atom_text(a: &Atom) -> String {
-    match a {
-        Atom::Name(n) => n.clone(),
-        Atom::Norm(v) => format!("|{v}|"),
-        Atom::Dot(u, w) => format!("({u} . {w})"),
-        Atom::Triple(z, p, q) => format!("({z} . ({p} x {q}))"),
+    let n = |x: &str| name_text(x);
+    match (a, tex()) {
+        (Atom::Name(x), _) => n(x),
+        (Atom::Norm(v), false) => format!("|{v}|"),
+        (Atom::Norm(v), true) => format!("\\lvert {}\\rvert", n(v)),
+        (Atom::Dot(u, w), false) => format!("({u} . {w})"),
+        (Atom::Dot(u, w), true) => format!("({} \\cdot {})", n(u), n(w)),
+        (Atom::Triple(z, p, q), false) => format!("({z} . ({p} x {q}))"),
+        (Atom::Triple(z, p, q), true) => {
+            format!("({} \\cdot ({} \\times {}))", n(z), n(p), n(q))
+        }
     }
 }
 
 fn power_text(a: &Atom, e: i32) -> String {
     if e == 1 {
         atom_text(a)
+    } else if tex() {
+        format!("{}^{{{e}}}", atom_text(a))
     } else {
         format!("{}^{e}", atom_text(a))
     }
@@ -447,11 +484,13 @@ fn term_text(c: f64, m: &Monomial, vector: Option<&str>) -> (bool, String) {
         .filter(|(_, e)| **e < 0)
         .map(|(atom, e)| power_text(atom, -e))
         .collect();
-    let mut s = num.join(" ");
+    let mut s = num.join(if tex() { "\\," } else { " " });
     if s.is_empty() {
         s = "1".into();
     }
-    if !den.is_empty() {
+    if tex() && !den.is_empty() {
+        s = format!("\\frac{{{s}}}{{{}}}", den.join("\\,"));
+    } else if !den.is_empty() {
         s = if den.len() == 1 {
             format!("{s}/{}", den[0])
         } else {
@@ -484,10 +523,7 @@ fn poly_text(p: &Poly) -> String {
 fn vsum_text(v: &VSum) -> String {
     let mut terms = Vec::new();
     for (p, leaf) in &v.0 {
-        let l = match leaf {
-            Leaf::Name(n) => n.clone(),
-            Leaf::Cross(p, q) => format!("({p} x {q})"),
-        };
+        let l = leaf_text(leaf);
         for (c, m) in &p.0 {
             terms.push(term_text(*c, m, Some(&l)));
         }
@@ -495,9 +531,16 @@ fn vsum_text(v: &VSum) -> String {
     join_terms(terms)
 }
 
+/// The vector-form sections of the audit, as text and as LaTeX.
+pub struct VectorForm {
+    pub text: String,
+    /// `align*` blocks (canonical equations, then the Jacobian blocks if any).
+    pub latex: String,
+}
+
 /// The section of the audit, or `None` for a model without a vector state or
 /// whose Hamiltonian is outside what this derivation handles.
-pub fn vector_form(m: &Checked) -> Option<String> {
+pub fn vector_form(m: &Checked) -> Option<VectorForm> {
     if !m.states.iter().any(|s| s.shape == Shape::Vector3) {
         return None;
     }
@@ -505,36 +548,55 @@ pub fn vector_form(m: &Checked) -> Option<String> {
     let Value::S(h) = conv.value(m.hamiltonian)? else {
         return None;
     };
-    let mut out = String::from(
-        "Canonical equations in vector form, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
-    );
     let rows = |var: &str, shape: Shape, sign: f64| match shape {
         Shape::Vector3 => vsum_text(&grad(&h, var).scale(&Poly::constant(sign))),
         Shape::Scalar => poly_text(&derivative(&h, var).scale(sign)),
     };
+    // (rate of, with respect to, sign)
+    let mut eqs: Vec<(&str, &str, Shape, f64)> = Vec::new();
     for s in &m.states {
-        let rate = rows(&s.costate.text, s.shape, 1.0);
-        let _ = writeln!(out, "  {}' = {rate}", s.name.text);
+        eqs.push((&s.name.text, &s.costate.text, s.shape, 1.0));
     }
     for s in &m.states {
-        let rate = rows(&s.name.text, s.shape, -1.0);
-        let _ = writeln!(out, "  {}' = {rate}", s.costate.text);
+        eqs.push((&s.costate.text, &s.name.text, s.shape, -1.0));
     }
+    let mut text = String::from(
+        "Canonical equations in vector form, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
+    );
+    let mut latex = String::from("\\begin{align*}\n");
+    for (name, var, shape, sign) in &eqs {
+        let _ = writeln!(text, "  {name}' = {}", rows(var, *shape, *sign));
+        let rhs = in_latex(|| rows(var, *shape, *sign));
+        let _ = writeln!(latex, "\\dot{{{}}} &= {rhs} \\\\", latex_name(name));
+    }
+    latex.push_str("\\end{align*}\n");
     let _ = writeln!(
-        out,
+        text,
         "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
     );
     if let Some(blocks) = jacobian_blocks(m) {
-        out.push('\n');
-        out.push_str(&blocks);
+        text.push_str("\nClosed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        latex.push_str(
+            "Closed-loop Jacobian by blocks ($[q]_\\times w = q \\times w$):\n\\begin{align*}\n",
+        );
+        for (row, var, plain, tex) in blocks {
+            let _ = writeln!(text, "  d({row}')/d({var}) = {plain}");
+            let _ = writeln!(
+                latex,
+                "\\frac{{\\partial \\dot{{{}}}}}{{\\partial {}}} &= {tex} \\\\",
+                latex_name(&row),
+                latex_name(&var)
+            );
+        }
+        latex.push_str("\\end{align*}\n");
     }
-    Some(out)
+    Some(VectorForm { text, latex })
 }
 
 /// The closed-loop Jacobian by blocks, `d(v')/d(lambda) = ...`: the rates with
 /// the controls held fixed, then the laws substituted into the rates (not into
 /// H, whose derivative would gain `dH/du du/dx`), differentiated by block.
-fn jacobian_blocks(m: &Checked) -> Option<String> {
+fn jacobian_blocks(m: &Checked) -> Option<Vec<(String, String, String, String)>> {
     let conv = Converter { m, closed: true };
     let Value::S(h_open) = (Converter { m, closed: false }).value(m.hamiltonian)? else {
         return None;
@@ -556,7 +618,7 @@ fn jacobian_blocks(m: &Checked) -> Option<String> {
             Shape::Vector3 => Value::V(grad(&h_open, &s.costate.text)),
             Shape::Scalar => Value::S(derivative(&h_open, &s.costate.text)),
         };
-        rates.push((format!("{}'", s.name.text), substitute(open)?));
+        rates.push((s.name.text.clone(), substitute(open)?));
     }
     for s in &m.states {
         vars.push((s.costate.text.clone(), s.shape));
@@ -564,28 +626,28 @@ fn jacobian_blocks(m: &Checked) -> Option<String> {
             Shape::Vector3 => Value::V(grad(&h_open, &s.name.text).scale(&Poly::constant(-1.0))),
             Shape::Scalar => Value::S(derivative(&h_open, &s.name.text).scale(-1.0)),
         };
-        rates.push((format!("{}'", s.costate.text), substitute(open)?));
+        rates.push((s.costate.text.clone(), substitute(open)?));
     }
-    let mut out = String::from(
-        "Closed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n",
-    );
+    let block = |rate: &Value, var: &str, shape: Shape| match (rate, shape) {
+        (Value::V(v), Shape::Vector3) => msum_text(&jacobian(v, var)),
+        (Value::V(v), Shape::Scalar) => vsum_text(&vderivative(v, var)),
+        (Value::S(p), Shape::Vector3) => {
+            let g = vsum_text(&grad(p, var));
+            match (g.as_str(), tex()) {
+                ("0", _) => g,
+                (_, true) => format!("\\left({g}\\right)^{{T}}"),
+                (_, false) => format!("({g})^T"),
+            }
+        }
+        (Value::S(p), Shape::Scalar) => poly_text(&derivative(p, var)),
+    };
+    let mut out = Vec::new();
     for (row, rate) in &rates {
         for (var, shape) in &vars {
-            let text = match (rate, shape) {
-                (Value::V(v), Shape::Vector3) => msum_text(&jacobian(v, var)),
-                (Value::V(v), Shape::Scalar) => vsum_text(&vderivative(v, var)),
-                (Value::S(p), Shape::Vector3) => {
-                    let g = vsum_text(&grad(p, var));
-                    if g == "0" {
-                        g
-                    } else {
-                        format!("({g})^T")
-                    }
-                }
-                (Value::S(p), Shape::Scalar) => poly_text(&derivative(p, var)),
-            };
-            if text != "0" {
-                let _ = writeln!(out, "  d({row})/d({var}) = {text}");
+            let plain = block(rate, var, *shape);
+            if plain != "0" {
+                let tex = in_latex(|| block(rate, var, *shape));
+                out.push((row.clone(), var.clone(), plain, tex));
             }
         }
     }
