@@ -22,7 +22,8 @@
 //! Modules, one idea each: [`ir`] (the hash-consed arena), [`ops`] and
 //! [`vector`] (constructors), [`simplify`] (the rewrite rules and their domain
 //! argument), [`diff`], [`subst`], [`eval`], [`cse`] ([`Program`]), [`emit`],
-//! [`pretty`] (source layout of emitted tokens), [`print`](mod@print), [`count`].
+//! [`pretty`] (source layout of emitted tokens), [`print`](mod@print),
+//! [`listing`] (the audit's listing over one set of named temporaries), [`count`].
 //!
 //! # Notes for users of the phase-1 contract (`notes/codegen_api.md`)
 //!

@@ -8,15 +8,23 @@
 //!    [`spec`], the parsed model (every node keeps its source location);
 //! 2. [`validate`]: names, shapes, cycles, sample ranges, reported as
 //!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`,
-//!    the names both share in [`names`]);
+//!    the names both share in [`names`], constants that are not finite in
+//!    `constants`);
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
 //! 4. [`derive`](mod@derive): `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
 //!    fixed, then the control laws substituted, then the closed-loop Jacobian
 //!    and parameter Jacobian, H with the law, function gradients;
-//! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
+//! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts
+//!    (the canonical equations and Jacobian blocks as vector equations from
+//!    [`vector_form`], the scalar listing from [`crate::listing`]);
 //! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `generated_tests`)
 //!    the `#[cfg(test)]` module that runs the runtime's dual-number
 //!    verifications on the model.
+//!
+//! Beside the pipeline: [`namespace`] checks and lowers expressions outside a
+//! model (mission files, transcriptions), [`transcription`] reads transcribed
+//! paper equations for `costate verify`, and [`deep`] gives every recursive
+//! pass the stack that deep and long models need.
 
 pub mod audit;
 pub mod builtins;
