@@ -1,6 +1,6 @@
 //! What a declared name is ([`Role`], [`Entity`]) and the "cannot find" error:
 //! shared by the model validator ([`super::validate`]), the shape checker
-//! ([`super::shapes`]) and namespaces outside a model ([`super::namespace`]),
+//! (`shapes`) and namespaces outside a model ([`super::namespace`]),
 //! so that none of them imports another.
 
 use std::collections::HashMap;

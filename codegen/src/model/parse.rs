@@ -1,5 +1,5 @@
 //! Tokens to [`ModelSpec`]: syntax only. Names, shapes and dependencies are
-//! checked by [`super::check`], which knows every declaration.
+//! checked by [`super::validate`], which knows every declaration.
 //!
 //! One parser serves every place the DSL's syntax is written: the
 //! `hamiltonian!` macro (tokens from the compiler), and text read at run time

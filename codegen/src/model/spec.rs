@@ -1,6 +1,6 @@
 //! The model specification: what the `hamiltonian!` parser builds from the DSL
 //! tokens, before any name is resolved. Every node keeps the source location of
-//! its tokens so that [`super::check`] can point an error at the offending token.
+//! its tokens so that [`super::validate`] can point an error at the offending token.
 
 use proc_macro2::{Ident, Span};
 
