@@ -63,6 +63,8 @@ fn tm_x67886_space_tug_prints_b1_and_b3() {
             "mu' = -3 gm (lambda . r) r/|r|^5 + gm lambda/|r|^3",
             "sigma' = beta c u (f . lambda)/m^2",
             "rho' = 0",
+            // (B4)
+            "f = lambda/|lambda|",
         ],
     );
 }

@@ -570,6 +570,30 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
         let _ = writeln!(latex, "\\dot{{{}}} &= {rhs} \\\\", latex_name(name));
     }
     latex.push_str("\\end{align*}\n");
+    // The control laws that the vector derivation covers, e.g. (B4) f = lambda-hat.
+    let laws: Vec<(String, String, String)> = m
+        .controls
+        .iter()
+        .filter_map(|c| {
+            let law = |conv: &Converter| match conv.value(c.value)? {
+                Value::V(v) => Some(vsum_text(&v)),
+                Value::S(p) => Some(poly_text(&p)),
+            };
+            let closed = Converter { m, closed: true };
+            let plain = law(&closed)?;
+            let tex = in_latex(|| law(&closed))?;
+            Some((c.name.text.clone(), plain, tex))
+        })
+        .collect();
+    if !laws.is_empty() {
+        text.push_str("  control laws:\n");
+        latex.push_str("Control laws:\n\\begin{align*}\n");
+        for (name, plain, tex) in &laws {
+            let _ = writeln!(text, "  {name} = {plain}");
+            let _ = writeln!(latex, "{} &= {tex} \\\\", latex_name(name));
+        }
+        latex.push_str("\\end{align*}\n");
+    }
     let _ = writeln!(
         text,
         "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
