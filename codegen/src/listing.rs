@@ -10,7 +10,8 @@
 //! - a temporary equal to a model `let` or control law is named after it
 //!   (`lam_hat[0]`, `f[2]`); `sqrt(v[0]^2 + v[1]^2 + v[2]^2)` of a declared
 //!   vector `v` is `|v|`, and its integer powers are written `|v|^3`; a temporary that is a name or a power of one (`lam_x^2`) is
-//!   written where it is used; the rest are `t1`, `t2`, ... in order of
+//!   written where it is used, and so is any other of at most 12 characters
+//!   (`sin(theta)`, `z/u_theta`); the rest are `t1`, `t2`, ... in order of
 //!   definition;
 //! - sign twins share one temporary: `b - a` (also `(b - a)/d`, `(b - a)*c`)
 //!   where `a - b` is a temporary is written `-t`;
@@ -37,12 +38,18 @@ pub struct Listing {
     pub temporaries: usize,
 }
 
+/// Longest definition of an unnamed temporary that is written in place.
+const INLINE_CHARS: usize = 12;
+
 struct Printer<'a> {
     p: &'a Program,
     /// Name of each temporary, by temporary number.
     names: Vec<String>,
     /// `twin[k] = Some(j)`: temporary `k` is `-(temporary j)`.
     twin: Vec<Option<usize>>,
+    /// `inline[k] = Some(prec)`: temporary `k` is short and written out where
+    /// it is used (its name is its definition, binding like `prec`).
+    inline: Vec<Option<Prec>>,
 }
 
 /// The three components of a declared vector `v`, if `sym` names `v[i]`.
@@ -53,6 +60,16 @@ fn component(name: &str) -> Option<(&str, usize)> {
 }
 
 impl Printer<'_> {
+    /// How the name of temporary `k` binds: like its definition if that is
+    /// written in place, as a unary minus for a negated name, else as an atom.
+    fn prec_of(&self, k: usize) -> Prec {
+        match self.inline[k] {
+            Some(p) => p,
+            None if self.names[k].starts_with('-') => Prec::Unary,
+            None => Prec::Atom,
+        }
+    }
+
     fn node(&self, e: ExprId) -> Node {
         self.p.nodes[e.index()]
     }
@@ -98,14 +115,14 @@ impl Printer<'_> {
         let text = Text(self.p);
         if let (Some(k), false) = (self.p.temp[e.index()], top) {
             return match self.twin[k] {
-                Some(j) => match self.names[j].strip_prefix('-') {
-                    Some(bare) => Piece::new(bare.to_owned(), Prec::Power),
-                    None => Piece::new(format!("-{}", self.names[j]), Prec::Unary),
-                },
-                None if self.names[k].starts_with('-') => {
-                    Piece::new(self.names[k].clone(), Prec::Unary)
+                Some(j) => {
+                    let negated = Piece::new(self.names[j].clone(), self.prec_of(j));
+                    match strip_minus(&negated) {
+                        Some(bare) => bare,
+                        None => text.neg(negated),
+                    }
                 }
-                None => Piece::new(self.names[k].clone(), Prec::Atom),
+                None => Piece::new(self.names[k].clone(), self.prec_of(k)),
             };
         }
         match self.node(e) {
@@ -189,7 +206,7 @@ fn strip_minus(p: &Piece<String>) -> Option<Piece<String>> {
             return Some(Piece::new(inner.to_owned(), top_level_prec(inner)));
         }
     }
-    Some(Piece::new(rest.to_owned(), Prec::Power))
+    Some(Piece::new(rest.to_owned(), top_level_prec(rest)))
 }
 
 /// A binary operation with signs moved out: `a*-b` is `-(a*b)`, `a - -b` is
@@ -234,6 +251,7 @@ pub fn listing(g: &Graph, sections: &[Section], named: &HashMap<ExprId, String>)
         p: &p,
         names: vec![String::new(); n],
         twin: vec![None; n],
+        inline: vec![None; n],
     };
     // Sign twins: a temporary whose negation is an earlier temporary.
     let index: HashMap<Node, ExprId> = p
@@ -328,6 +346,13 @@ pub fn listing(g: &Graph, sections: &[Section], named: &HashMap<ExprId, String>)
         // where it is used (a negation binds as a unary minus).
         let bare = definition.strip_prefix('-').unwrap_or(&definition);
         if definition != printer.names[k] && is_name(bare) {
+            printer.names[k] = definition;
+            continue;
+        }
+        // A short unnamed temporary (`sin(theta)`, `z/u_theta`) reads better
+        // in place than as a name to look up.
+        if printer.names[k].is_empty() && definition.chars().count() <= INLINE_CHARS {
+            printer.inline[k] = Some(printer.render(e, true).prec);
             printer.names[k] = definition;
             continue;
         }
