@@ -30,3 +30,33 @@ pub fn models() -> Vec<&'static dyn Model> {
 pub fn find(name: &str) -> Option<&'static dyn Model> {
     models().into_iter().find(|m| m.name() == name)
 }
+
+/// The sample ranges of a registered model (`Model::sample_ranges`).
+pub fn sample_ranges(name: &str) -> Option<&'static [(&'static str, f64, f64)]> {
+    find(name).map(|m| m.sample_ranges())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_registered_model_has_sample_ranges_for_its_names() {
+        for m in super::models() {
+            let ranges = super::sample_ranges(m.name()).unwrap_or_else(|| panic!("{}", m.name()));
+            for s in m.states() {
+                assert!(
+                    ranges.iter().any(|r| r.0 == s.name),
+                    "{} {}",
+                    m.name(),
+                    s.name
+                );
+                assert!(
+                    ranges.iter().any(|r| r.0 == s.costate),
+                    "{} {}",
+                    m.name(),
+                    s.costate
+                );
+            }
+            assert!(ranges.iter().all(|r| r.1 < r.2));
+        }
+    }
+}

@@ -247,6 +247,14 @@ pub trait Model: Send + Sync {
     fn audit_latex(&self) -> Option<&'static str> {
         None
     }
+    /// Where the model is meant to be evaluated: `(scalar name, low, high)`
+    /// for the scalars whose range the model declares (`sample` lines of the
+    /// DSL, and the defaults used by the generated checks). Tools that sample
+    /// a model (`costate verify`) read it; hand-written models may leave it
+    /// empty.
+    fn sample_ranges(&self) -> &'static [(&'static str, f64, f64)] {
+        &[]
+    }
 
     /// Index of a declared function by name.
     fn function_index(&self, name: &str) -> Option<usize> {

@@ -47,10 +47,10 @@ use std::collections::HashMap;
 
 use proc_macro2::{Ident, Span};
 
-use super::check::check;
 use super::derive::derive;
 use super::error::ModelError;
 use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Shape};
+use super::validate::validate as check;
 use crate::{ExprId, Func, Graph, Node, Op2, Sym};
 
 /// Whether the spec needs this expansion.

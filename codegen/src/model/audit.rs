@@ -1,11 +1,13 @@
 //! The audit: the derived equations as text and LaTeX, built at expansion time
 //! so that a reviewer can hold them against a paper (`costate audit MODEL`).
 
+use crate::listing::{listing, Section};
 use crate::print::latex_name;
 use crate::{ExprId, OpCount, Program};
 
-use super::check::Checked;
 use super::derive::Derived;
+use super::lower::Value;
+use super::validate::Checked;
 
 /// Audit strings and operation counts of a derived model.
 #[derive(Debug, Clone)]
@@ -69,11 +71,10 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let rhs_prog = Program::new(g, &d.rhs);
     let (jac_outs, jac_names, jac_tex) = nonzero(d, &d.jacobian, &rates, &order);
     let jac_prog = Program::new(g, &jac_outs);
-    let (pjac_outs, pjac_names, _) = nonzero(d, &d.param_jacobian, &rates, &porder);
+    let (pjac_outs, pjac_names, pjac_tex) = nonzero(d, &d.param_jacobian, &rates, &porder);
     let pjac_prog = Program::new(g, &pjac_outs);
     let both: Vec<ExprId> = d.rhs.iter().chain(&jac_outs).copied().collect();
     let both_prog = Program::new(g, &both);
-    let h_prog = Program::new(g, &[d.hamiltonian]);
 
     let mut f_outs = Vec::new();
     let mut f_names = Vec::new();
@@ -169,47 +170,122 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         pjac_prog.op_count()
     );
 
+    let mut named = std::collections::HashMap::new();
+    for (name, value) in &l.lets {
+        match value {
+            Value::Scalar(e) => {
+                named.insert(*e, name.clone());
+            }
+            Value::Vector(v) => {
+                for (i, e) in v.0.iter().enumerate() {
+                    named.insert(*e, format!("{name}[{i}]"));
+                }
+            }
+        }
+    }
+    for (s, law) in &d.control_map {
+        named.insert(*law, name_of(*s));
+    }
+    let mut sections = vec![
+        Section {
+            title: "Canonical equations, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):"
+                .into(),
+            outputs: d.rhs_open.clone(),
+            names: rates.clone(),
+        },
+        Section {
+            title: "Control laws, in closed form (substituted into the equations above):".into(),
+            outputs: laws.clone(),
+            names: control_names.clone(),
+        },
+        Section {
+            title: "Closed-loop Jacobian d rhs / d y (nonzero entries):".into(),
+            outputs: jac_outs.clone(),
+            names: jac_names.clone(),
+        },
+        Section {
+            title: "Parameter Jacobian d rhs / d p (nonzero entries):".into(),
+            outputs: pjac_outs.clone(),
+            names: pjac_names.clone(),
+        },
+        Section {
+            title: "Hamiltonian with the control laws substituted:".into(),
+            outputs: vec![d.hamiltonian],
+            names: vec!["H".to_string()],
+        },
+    ];
+    if !f_outs.is_empty() {
+        sections.push(Section {
+            title: "Boundary and switching functions and their gradients:".into(),
+            outputs: f_outs.clone(),
+            names: f_names.clone(),
+        });
+    }
+    let listing = listing(g, &sections, &named);
+
     let mut text = header.clone();
     text.push('\n');
     text.push_str(&declared);
-    text.push_str(
-        "\nCanonical equations, controls held fixed (x' = dH/dlambda, lambda' = -dH/dx):\n",
-    );
-    text.push_str(&open.to_text(&rates));
-    text.push_str("\nControl laws, in closed form (substituted into the equations above):\n");
-    text.push_str(&laws_prog.to_text(&control_names));
-    text.push_str("\nClosed-loop Jacobian d rhs / d y (nonzero entries):\n");
-    text.push_str(&jac_prog.to_text(&jac_names));
-    text.push_str("\nParameter Jacobian d rhs / d p (nonzero entries):\n");
-    text.push_str(&pjac_prog.to_text(&pjac_names));
-    text.push_str("\nHamiltonian with the control laws substituted:\n");
-    text.push_str(&h_prog.to_text(&["H".to_string()]));
-    if !f_outs.is_empty() {
-        text.push_str("\nBoundary and switching functions and their gradients:\n");
-        text.push_str(&f_prog.to_text(&f_names));
+    text.push('\n');
+    let vector = super::vector_form::vector_form(m);
+    if let Some(v) = &vector {
+        text.push_str(&v.text);
+        text.push('\n');
     }
+    text.push_str(&listing.text);
     text.push('\n');
     text.push_str(&ops);
 
-    let mut latex = String::new();
-    for line in header.lines() {
-        latex.push_str(&format!("% {line}\n"));
-    }
-    latex.push_str("% Canonical equations, controls held fixed\n");
-    let rates_tex: Vec<String> = rates.iter().map(|r| tex_rate_or_name(r)).collect();
-    latex.push_str(&open.to_latex(&rates_tex));
-    latex.push_str("% Control laws\n");
-    let controls_tex: Vec<String> = control_names.iter().map(|n| latex_name(n)).collect();
-    latex.push_str(&laws_prog.to_latex(&controls_tex));
-    latex.push_str("% Closed-loop Jacobian (nonzero entries)\n");
-    latex.push_str(&jac_prog.to_latex(&jac_tex));
-    if !f_outs.is_empty() {
-        latex.push_str("% Boundary and switching functions and their gradients\n");
-        latex.push_str(&f_prog.to_latex(&f_tex));
-    }
-    for line in ops.lines() {
-        latex.push_str(&format!("% {line}\n"));
-    }
+    let latex = latex_document(&LatexParts {
+        title: &format!("Audit of model {} ({})", spec.name, spec.type_name),
+        header: &header,
+        declared: &declared,
+        sections: &[
+            (
+                "Canonical equations in vector form, controls held fixed",
+                vector.map(|v| v.latex).unwrap_or_default(),
+            ),
+            (
+                "Canonical equations, controls held fixed",
+                open.to_latex(
+                    &rates
+                        .iter()
+                        .map(|r| tex_rate_or_name(r))
+                        .collect::<Vec<_>>(),
+                ),
+            ),
+            (
+                "Control laws",
+                laws_prog.to_latex(
+                    &control_names
+                        .iter()
+                        .map(|n| latex_name(n))
+                        .collect::<Vec<_>>(),
+                ),
+            ),
+            (
+                "Closed-loop Jacobian (nonzero entries)",
+                jac_prog.to_latex(&jac_tex),
+            ),
+            (
+                "Parameter Jacobian (nonzero entries)",
+                pjac_prog.to_latex(&pjac_tex),
+            ),
+            (
+                "Hamiltonian with the control laws substituted",
+                Program::new(g, &[d.hamiltonian]).to_latex(&["H".to_string()]),
+            ),
+            (
+                "Boundary and switching functions and their gradients",
+                if f_outs.is_empty() {
+                    String::new()
+                } else {
+                    f_prog.to_latex(&f_tex)
+                },
+            ),
+        ],
+        ops: &ops,
+    });
 
     Audit {
         text,
@@ -218,4 +294,47 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         jacobian_ops,
         both_ops,
     }
+}
+
+/// What the LaTeX audit holds.
+struct LatexParts<'a> {
+    title: &'a str,
+    header: &'a str,
+    declared: &'a str,
+    /// Title and `aligned` block of each section (empty: left out).
+    sections: &'a [(&'a str, String)],
+    ops: &'a str,
+}
+
+/// A complete LaTeX document (`pdflatex` compiles it with `amsmath` only): the
+/// declared source verbatim, then one `align*` per section, which may break
+/// across pages.
+fn latex_document(p: &LatexParts) -> String {
+    let mut out = String::from(
+        "\\documentclass{article}\n\\usepackage{amsmath}\n\\allowdisplaybreaks\n\\begin{document}\n",
+    );
+    out += &format!("\\section*{{{}}}\n", p.title.replace('_', "\\_"));
+    out += "\\begin{verbatim}\n";
+    out += p.header;
+    out += "\\end{verbatim}\n\\subsection*{Declared source}\n\\begin{verbatim}\n";
+    out += p
+        .declared
+        .strip_prefix("As declared:\n")
+        .unwrap_or(p.declared);
+    out += "\\end{verbatim}\n";
+    for (title, block) in p.sections {
+        if block.is_empty() {
+            continue;
+        }
+        out += &format!("\\subsection*{{{title}}}\n");
+        // `aligned` blocks of the scalar listings become `align*`, which may
+        // break across pages; the vector form is already `align*`.
+        out += &block
+            .replace("\\begin{aligned}", "\\begin{align*}")
+            .replace("\\end{aligned}", "\\end{align*}");
+    }
+    out += "\\subsection*{Operation counts}\n\\begin{verbatim}\n";
+    out += p.ops.strip_prefix("Operation counts:\n").unwrap_or(p.ops);
+    out += "\\end{verbatim}\n\\end{document}\n";
+    out
 }

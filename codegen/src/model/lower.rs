@@ -7,8 +7,9 @@ use std::collections::HashMap;
 use crate::{ExprId, Graph, Sym, SymKind, Vec3};
 
 use super::builtins::Builtin;
-use super::check::{Checked, Role};
+use super::names::Role;
 use super::spec::{BinOp, Expr, Shape};
+use super::validate::Checked;
 
 /// The value of an expression: a scalar node or a triple of them.
 #[derive(Debug, Clone, Copy)]
@@ -34,6 +35,9 @@ pub struct Lowered {
     pub h: ExprId,
     /// Boundary and switching functions, controls as symbols.
     pub functions: Vec<ExprId>,
+    /// The value of every `let` the model uses, by name (for the audit, which
+    /// names temporaries after the model's own definitions).
+    pub lets: Vec<(String, Value)>,
 }
 
 fn symbols(g: &mut Graph, name: &str, shape: Shape, kind: SymKind) -> (Value, Vec<Sym>) {
@@ -101,6 +105,11 @@ pub fn lower(m: &Checked) -> Lowered {
     }
     let h = lw.scalar(m.hamiltonian);
     let functions = m.functions.iter().map(|f| lw.scalar(f.value)).collect();
+    let lets = m
+        .lets
+        .iter()
+        .filter_map(|d| lw.env.get(&d.name.text).map(|v| (d.name.text.clone(), *v)))
+        .collect();
     xs.extend(lams);
     Lowered {
         g,
@@ -111,6 +120,7 @@ pub fn lower(m: &Checked) -> Lowered {
         laws,
         h,
         functions,
+        lets,
     }
 }
 

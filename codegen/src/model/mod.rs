@@ -1,37 +1,52 @@
 //! Model-level derivation and emission: from a model specification (built by the
 //! `hamiltonian!` parser) to canonical equations, closed-loop Jacobian, function
-//! gradients, generated checks and audit text.
+//! gradients, generated tests and audit text.
 //!
 //! The pipeline, one module per step:
 //!
 //! 1. [`parse`]: DSL tokens (from the macro, or text read at run time) to
 //!    [`spec`], the parsed model (every node keeps its source location);
-//! 2. [`check`]: names, shapes, cycles, sample ranges, reported as
-//!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`);
+//! 2. [`validate`]: names, shapes, cycles, sample ranges, reported as
+//!    [`ModelError`]s at the offending tokens (shapes and cycles in `shapes`,
+//!    the names both share in [`names`], constants that are not finite in
+//!    `constants`);
 //! 3. [`lower`]: expressions to graph nodes (lets inlined, controls as symbols);
 //! 4. [`derive`](mod@derive): `x' = dH/dlambda`, `lambda' = -dH/dx` with the controls held
 //!    fixed, then the control laws substituted, then the closed-loop Jacobian
 //!    and parameter Jacobian, H with the law, function gradients;
-//! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts;
-//! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `checks`) the
-//!    `#[cfg(test)]` checks.
+//! 5. [`audit`]: the derived equations as text and LaTeX, with operation counts
+//!    (the canonical equations and Jacobian blocks as vector equations from
+//!    [`vector_form`], the scalar listing from [`crate::listing`]);
+//! 6. [`emit`]: `impl Model`, `impl DualModel`, and (in `generated_tests`)
+//!    the `#[cfg(test)]` module that runs the runtime's dual-number
+//!    verifications on the model.
+//!
+//! Beside the pipeline: [`namespace`] checks and lowers expressions outside a
+//! model (mission files, transcriptions), [`transcription`] reads transcribed
+//! paper equations for `costate verify`, and [`deep`] gives every recursive
+//! pass the stack that deep and long models need.
 
 pub mod affine;
 pub mod audit;
 pub mod builtins;
-pub mod check;
-mod checks;
+mod constants;
+pub mod deep;
 pub mod derive;
 mod display;
 pub mod emit;
 mod emit_sparse;
 pub mod error;
+mod generated_tests;
 mod jacobian_product;
 pub mod lower;
+pub mod names;
 pub mod namespace;
 pub mod parse;
 mod shapes;
 pub mod spec;
+pub mod transcription;
+pub mod validate;
+pub mod vector_form;
 
 #[cfg(test)]
 mod tests;
@@ -45,35 +60,42 @@ use proc_macro2::TokenStream;
 
 /// Checks, derives and emits a model: the whole of `hamiltonian!` after parsing.
 /// A model with a bounded control expands to several models (see [`affine`]).
+/// Runs on a deep stack ([`deep`]).
 pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
-    if affine::has_affine(spec) {
-        let mut out = TokenStream::new();
-        for s in affine::expand(spec)? {
-            out.extend(expand_one(&s)?);
+    deep::with_deep_stack(|| {
+        if affine::has_affine(spec) {
+            let mut out = TokenStream::new();
+            for s in affine::expand(spec)? {
+                out.extend(expand_here(&s)?);
+            }
+            return Ok(out);
         }
-        return Ok(out);
-    }
-    expand_one(spec)
+        expand_here(spec)
+    })
 }
 
-fn expand_one(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
-    let checked = check::check(spec)?;
+fn expand_here(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
+    let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
     Ok(emit::emit(&checked, &derived, &audit))
 }
 
 /// Checks and derives a model and returns its audit (for tools and timings;
-/// a model with a bounded control: its bang model).
+/// a model with a bounded control: its bang model). Runs on a deep stack
+/// ([`deep`]).
 pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
-    if affine::has_affine(spec) {
-        let specs = affine::expand(spec)?;
-        let checked = check::check(&specs[0])?;
-        let derived = derive::derive(&checked);
-        let audit = audit::audit(&checked, &derived);
-        return Ok((derived, audit));
-    }
-    let checked = check::check(spec)?;
+    deep::with_deep_stack(|| {
+        if affine::has_affine(spec) {
+            let specs = affine::expand(spec)?;
+            return derive_audit_here(&specs[0]);
+        }
+        derive_audit_here(spec)
+    })
+}
+
+fn derive_audit_here(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
+    let checked = validate::validate(spec)?;
     let derived = derive::derive(&checked);
     let audit = audit::audit(&checked, &derived);
     Ok((derived, audit))

@@ -1,5 +1,5 @@
 //! Tokens to [`ModelSpec`]: syntax only. Names, shapes and dependencies are
-//! checked by [`super::check`], which knows every declaration.
+//! checked by [`super::validate`], which knows every declaration.
 //!
 //! One parser serves every place the DSL's syntax is written: the
 //! `hamiltonian!` macro (tokens from the compiler), and text read at run time
@@ -7,6 +7,7 @@
 //! which tokenizes with `proc_macro2`'s fallback lexer so that errors carry a
 //! line and column inside the text.
 
+use super::deep::{MAX_EXPRESSION_NODES, MAX_NESTING};
 use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Sample, Shape};
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
@@ -190,6 +191,12 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
             loop {
                 let ident = declared_name(input, "state (`state r -> lam_r;`)")?;
                 let shape = optional_shape(input)?.map_or(Shape::Scalar, |(s, _)| s);
+                if input.peek(Token![=>]) {
+                    return Err(syn::Error::new(
+                        input.span(),
+                        format!("`=>` is not supported in a `state` line: the costate arrow is `->`, write `state {ident} -> lam_{ident};`"),
+                    ));
+                }
                 let costate = if input.peek(Token![->]) {
                     input.parse::<Token![->]>()?;
                     let c: Ident = input.parse().map_err(|e| {
@@ -320,8 +327,68 @@ fn equals(input: ParseStream, after: &Ident) -> syn::Result<()> {
         .map_err(|e| syn::Error::new(e.span(), format!("expected `=` after `{after}`")))
 }
 
-/// `expr := term (("+" | "-") term)*`
+thread_local! {
+    /// Nesting depth of the expression being parsed, and how many nodes it has
+    /// so far (see [`super::deep`]).
+    static NESTING: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    static NODES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// One more level of nesting, released on drop; an error past [`MAX_NESTING`].
+struct Nested;
+
+impl Nested {
+    fn enter(input: ParseStream) -> syn::Result<Nested> {
+        let depth = NESTING.with(|n| {
+            n.set(n.get() + 1);
+            n.get()
+        });
+        // Constructed before the check so that drop undoes the increment.
+        let guard = Nested;
+        if depth > MAX_NESTING {
+            return Err(syn::Error::new(
+                input.span(),
+                format!("this expression nests deeper than {MAX_NESTING} levels (parentheses, calls, unary minus, powers): name inner parts with `let`"),
+            ));
+        }
+        Ok(guard)
+    }
+}
+
+impl Drop for Nested {
+    fn drop(&mut self) {
+        NESTING.with(|n| n.set(n.get().saturating_sub(1)));
+    }
+}
+
+/// Counts one node of the expression being parsed; an error past
+/// [`MAX_EXPRESSION_NODES`].
+fn count_node(span: Span) -> syn::Result<()> {
+    let nodes = NODES.with(|n| {
+        n.set(n.get() + 1);
+        n.get()
+    });
+    if nodes > MAX_EXPRESSION_NODES {
+        return Err(syn::Error::new(
+            span,
+            format!("this expression has more than {MAX_EXPRESSION_NODES} terms, names and numbers: split it into `let` definitions"),
+        ));
+    }
+    Ok(())
+}
+
+/// A whole expression (the value of a declaration, an end of a sample range):
+/// the node count starts again from zero.
 fn expr(input: ParseStream) -> syn::Result<Expr> {
+    NODES.with(|n| n.set(0));
+    let e = super::deep::with_deep_stack(|| sub_expr(input));
+    NODES.with(|n| n.set(0));
+    e
+}
+
+/// `expr := term (("+" | "-") term)*`
+fn sub_expr(input: ParseStream) -> syn::Result<Expr> {
+    let _nested = Nested::enter(input)?;
     let mut lhs = term(input)?;
     loop {
         let (op, span) = if input.peek(Token![+]) {
@@ -329,11 +396,40 @@ fn expr(input: ParseStream) -> syn::Result<Expr> {
         } else if input.peek(Token![-]) && !input.peek(Token![->]) {
             (BinOp::Sub, input.parse::<Token![-]>()?.span)
         } else {
+            unsupported_operator(input)?;
             return Ok(lhs);
         };
+        count_node(span)?;
         let rhs = term(input)?;
         lhs = binary(op, lhs, rhs, span);
     }
+}
+
+/// Comparisons and logical operators after an operand: the DSL has no booleans.
+fn unsupported_operator(input: ParseStream) -> syn::Result<()> {
+    let op = if input.peek(Token![==]) {
+        "=="
+    } else if input.peek(Token![!=]) {
+        "!="
+    } else if input.peek(Token![<=]) {
+        "<="
+    } else if input.peek(Token![>=]) {
+        ">="
+    } else if input.peek(Token![&&]) {
+        "&&"
+    } else if input.peek(Token![||]) {
+        "||"
+    } else if input.peek(Token![<]) && !input.peek(Token![<-]) {
+        "<"
+    } else if input.peek(Token![>]) {
+        ">"
+    } else {
+        return Ok(());
+    };
+    Err(syn::Error::new(
+        input.span(),
+        format!("comparisons and logical operators (`{op}`) are not supported: the DSL has no booleans; for a switch write `sign(a - b)`, `max(a, b)`, `min(a, b)` or `abs(x)`, and declare the switching function with `switching s = ...;`"),
+    ))
 }
 
 /// `term := unary (("*" | "/") unary)*`
@@ -353,6 +449,7 @@ fn term(input: ParseStream) -> syn::Result<Expr> {
                 "`**` is not an operator: write powers with `^`, e.g. `r^2`",
             ));
         }
+        count_node(span)?;
         let rhs = unary(input)?;
         lhs = binary(op, lhs, rhs, span);
     }
@@ -361,7 +458,9 @@ fn term(input: ParseStream) -> syn::Result<Expr> {
 /// `unary := "-" unary | power` (so `-x^2` is `-(x^2)`, as in the papers)
 fn unary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(Token![-]) {
+        let _nested = Nested::enter(input)?;
         let minus = input.parse::<Token![-]>()?;
+        count_node(minus.span)?;
         let arg = unary(input)?;
         let loc = Loc::at(minus.span).to(arg.loc());
         return Ok(Expr::Neg {
@@ -376,7 +475,9 @@ fn unary(input: ParseStream) -> syn::Result<Expr> {
 fn power(input: ParseStream) -> syn::Result<Expr> {
     let base = postfix(input)?;
     if input.peek(Token![^]) {
+        let _nested = Nested::enter(input)?;
         let caret = input.parse::<Token![^]>()?;
+        count_node(caret.span)?;
         let exponent = unary(input)?;
         return Ok(binary(BinOp::Pow, base, exponent, caret.span));
     }
@@ -395,7 +496,13 @@ fn binary(op: BinOp, lhs: Expr, rhs: Expr, span: Span) -> Expr {
 /// `postfix := primary ("[" integer "]")*`
 fn postfix(input: ParseStream) -> syn::Result<Expr> {
     let mut e = primary(input)?;
-    while input.peek(syn::token::Bracket) {
+    loop {
+        if input.peek(Token![.]) && !input.peek(Token![..]) {
+            return Err(method_call(input));
+        }
+        if !input.peek(syn::token::Bracket) {
+            break;
+        }
         let content;
         let brackets = bracketed!(content in input);
         let lit: LitInt = content.parse().map_err(|err| {
@@ -416,6 +523,7 @@ fn postfix(input: ParseStream) -> syn::Result<Expr> {
                 "a component index must be the literal 0, 1 or 2",
             )
         })?;
+        count_node(lit.span())?;
         let loc = e.loc().to(Loc::at(brackets.span.close()));
         e = Expr::Index {
             base: Box::new(e),
@@ -425,6 +533,24 @@ fn postfix(input: ParseStream) -> syn::Result<Expr> {
         };
     }
     Ok(e)
+}
+
+/// `x.sqrt()`, `r.norm()`, `v.0`: the DSL has functions, not methods.
+fn method_call(input: ParseStream) -> syn::Error {
+    let span = input.span();
+    let fork = input.fork();
+    let _ = fork.parse::<Token![.]>();
+    let method = fork.parse::<Ident>().ok().map(|i| i.to_string());
+    let message = match method.as_deref() {
+        Some(m) if super::builtins::Builtin::lookup(m).is_some() => format!(
+            "method calls such as `x.{m}()` are not supported: call the function, `{m}(x)`"
+        ),
+        Some(m) => format!(
+            "method calls and fields (`.{m}`) are not supported: call a function such as `sqrt(x)` or take a component with `v[0]`"
+        ),
+        None => "`.` is not supported after an operand: call a function such as `sqrt(x)` or take a component with `v[0]`".to_string(),
+    };
+    syn::Error::new(span, message)
 }
 
 fn number(digits: &str, suffix: &str, span: Span, integer: bool) -> syn::Result<Expr> {
@@ -448,6 +574,7 @@ fn number(digits: &str, suffix: &str, span: Span, integer: bool) -> syn::Result<
 }
 
 fn primary(input: ParseStream) -> syn::Result<Expr> {
+    count_node(input.span())?;
     if input.peek(LitInt) {
         let lit: LitInt = input.parse()?;
         return number(lit.base10_digits(), lit.suffix(), lit.span(), true);
@@ -459,7 +586,7 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
     if input.peek(syn::token::Paren) {
         let content;
         parenthesized!(content in input);
-        let e = expr(&content)?;
+        let e = sub_expr(&content)?;
         if !content.is_empty() {
             return Err(content.error("expected `)`: an operator is missing or misplaced"));
         }
@@ -494,6 +621,22 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
         }
         return Ok(Expr::Name(name(&ident)));
     }
+    if input.peek(Token![|]) || input.peek(Token![||]) {
+        return Err(input.error(
+            "closures (`|x| ...`) are not supported: name the expression with `let` and use the name",
+        ));
+    }
+    if let Some((keyword, _)) = input.cursor().ident() {
+        let advice = match keyword.to_string().as_str() {
+            "if" | "else" | "match" => "the DSL has no branches: a Hamiltonian is one expression; for a switch write `sign(s)`, `max(a, b)`, `min(a, b)` or `abs(x)`, and declare the switching function with `switching s = ...;`",
+            "let" => "`let` is a declaration of its own (`let p = ...;`), not part of an expression",
+            _ => "write an expression of numbers, names, operators and the DSL's functions",
+        };
+        return Err(syn::Error::new(
+            keyword.span(),
+            format!("`{keyword}` is not supported in an expression: {advice}"),
+        ));
+    }
     Err(input.error(
         "expected an expression: a number, a name, a call such as `sqrt(x)`, a parenthesised expression or a vector `[a, b, c]`",
     ))
@@ -503,7 +646,7 @@ fn primary(input: ParseStream) -> syn::Result<Expr> {
 fn list(content: ParseStream) -> syn::Result<Vec<Expr>> {
     let mut items = Vec::new();
     while !content.is_empty() {
-        items.push(expr(content)?);
+        items.push(sub_expr(content)?);
         if content.is_empty() {
             break;
         }
@@ -553,7 +696,15 @@ pub fn line_column(span: Span) -> (usize, usize) {
 /// Parses `text` as one DSL expression (`v - sqrt(gm/r)`, `norm(r) - r_target`).
 /// Text that Rust's lexer cannot tokenize (an unclosed parenthesis, a stray
 /// quote) is an error at line 1, column 0.
+///
+/// Runs on a deep stack ([`super::deep`]); nesting past
+/// [`MAX_NESTING`] or more than [`MAX_EXPRESSION_NODES`] nodes is an error at
+/// the token where the limit is reached.
 pub fn parse_expr_str(text: &str) -> Result<Expr, TextError> {
+    super::deep::with_deep_stack(|| parse_expr_here(text))
+}
+
+fn parse_expr_here(text: &str) -> Result<Expr, TextError> {
     let tokens: proc_macro2::TokenStream = text.parse().map_err(|e: proc_macro2::LexError| {
         let (line, column) = line_column(e.span());
         TextError {
@@ -666,6 +817,40 @@ mod tests {
         );
     }
 
+    /// Deep and long expressions parse on an ordinary test thread's stack (the
+    /// parser switches to a deep one), and past the limits the error is located.
+    #[test]
+    fn deep_and_long_expressions_parse_or_fail_at_a_located_limit() {
+        use super::{parse_expr_str, MAX_EXPRESSION_NODES, MAX_NESTING};
+        let parens = format!("{}x{}", "(".repeat(5000), ")".repeat(5000));
+        assert_eq!(parse_expr_str(&parens).unwrap().to_string(), "x");
+        let sines = format!("{}x{}", "sin(".repeat(5000), ")".repeat(5000));
+        let e = super::super::deep::with_deep_stack(|| {
+            parse_expr_str(&sines).map(|e| e.to_string().len())
+        });
+        assert_eq!(e.unwrap(), 5000 * 5 + 1);
+        let sum = vec!["x"; 20_000].join(" + ");
+        let e = parse_expr_str(&sum).unwrap();
+        super::super::deep::with_deep_stack(|| assert_eq!(e.to_string().len(), sum.len()));
+        let minus = format!("{}x", "-".repeat(5000));
+        assert!(parse_expr_str(&minus).is_ok());
+
+        let too_deep = format!(
+            "{}x{}",
+            "(".repeat(MAX_NESTING + 1),
+            ")".repeat(MAX_NESTING + 1)
+        );
+        let err = parse_expr_str(&too_deep).unwrap_err();
+        assert!(err.message.contains("nests deeper than"), "{err}");
+        assert_eq!((err.line, err.column), (1, MAX_NESTING));
+        let too_long = vec!["x"; MAX_EXPRESSION_NODES].join("\n+ ");
+        let err = parse_expr_str(&too_long).unwrap_err();
+        assert!(err.message.contains("more than"), "{err}");
+        assert_eq!(err.line, MAX_EXPRESSION_NODES / 2 + 1, "{err}");
+        // The limit counts per expression: a short one after a failed one parses.
+        assert!(parse_expr_str("a + b").is_ok());
+    }
+
     #[test]
     fn syntax_errors_say_what_was_expected() {
         let err = |src: &str| {
@@ -687,7 +872,7 @@ mod tests {
     /// and real exponents, unary minus, components, vector literals).
     #[test]
     fn every_function_lowers_to_its_meaning() {
-        use crate::model::{check, derive};
+        use crate::model::{derive, validate};
         let src = "model M = \"m\"; independent t; param k, n: vec3; input a; \
                    state r: vec3 -> mu, m -> lam; \
                    let w = cross(r, n) / norm(r) + [m, -m, 2]*k - r; \
@@ -697,7 +882,7 @@ mod tests {
                        + asin(m/2) + acos(m/2) + atan(m) + sinh(m) + cosh(m) + tanh(m) - -m \
                        + dot(f, r) + r[2]^-2 + sqrt(m)^3);";
         let parsed: Parsed = syn::parse_str(src).unwrap();
-        let checked = check::check(&parsed.0).unwrap();
+        let checked = validate::validate(&parsed.0).unwrap();
         let d = derive::derive(&checked);
         let g = &d.lowered.g;
         let (r, n, mu, f) = (

@@ -1,5 +1,5 @@
 //! `costate eval MODEL --point FILE`: a model's closed-loop right-hand side,
-//! Jacobian and Hamiltonian at one point, as JSON (the format of docs/cli.md, a
+//! Jacobian and Hamiltonian at one point, as JSON (the format of DESIGN.md, a
 //! **contract** read by checks outside this crate).
 //!
 //! Input (`FILE`, or `-` for standard input):
@@ -80,13 +80,33 @@ fn source_name(path: &str) -> String {
     if path == "-" {
         "standard input".to_string()
     } else {
-        format!("'{path}'")
+        quoted(path)
     }
 }
 
 pub fn read_point(path: &str) -> Result<String, CliError> {
-    super::read_bounded(std::path::Path::new(path), 16 << 20, &source_name(path))
+    read_input(path, MAX_POINT_BYTES)
+}
+
+/// Largest point file `costate eval` reads: a point of the largest model is a
+/// few kilobytes (4 MiB leaves room for any formatting), and an unbounded read of `/dev/zero` would never end.
+pub const MAX_POINT_BYTES: u64 = 1 << 22;
+
+/// Reads the file `path` (`-`: standard input) as UTF-8, stopping with an
+/// error past `limit` bytes instead of reading an endless or huge input.
+pub fn read_input(path: &str, limit: u64) -> Result<String, CliError> {
+    super::read_bounded(std::path::Path::new(path), limit, &source_name(path))
         .map_err(CliError::new)
+}
+
+/// `text` for an error message, quoted, shortened past 60 characters so that
+/// a megabyte-long key gives a one-line message.
+pub fn quoted(text: &str) -> String {
+    const SHOWN: usize = 60;
+    match text.char_indices().nth(SHOWN) {
+        None => format!("'{text}'"),
+        Some((end, _)) => format!("'{}...' ({} bytes)", &text[..end], text.len()),
+    }
 }
 
 /// Parse the text of a point. Unlike `serde_json::from_str::<Value>`, a key
@@ -147,7 +167,10 @@ mod strict {
             while let Some(key) = map.next_key::<String>()? {
                 let Strict(value) = map.next_value()?;
                 if out.insert(key.clone(), value).is_some() {
-                    return Err(A::Error::custom(format!("key '{key}' appears twice")));
+                    return Err(A::Error::custom(format!(
+                        "key {} appears twice",
+                        super::quoted(&key)
+                    )));
                 }
             }
             Ok(Value::Object(out))
@@ -168,11 +191,35 @@ pub fn evaluate(model: &dyn Model, point: &Value) -> Result<Evaluation, CliError
     let mut jac = vec![0.0; dim * dim];
     model.rhs_and_jacobian(t, &y, &p, &mut rhs, &mut jac);
     let hamiltonian = model.hamiltonian(t, &y, &p);
-    evaluation(model, independent, rhs, jac, hamiltonian)
+
+    let order = model.order();
+    if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
+        return Err(not_finite(
+            model,
+            format!("rhs[{i}] (d {}/d {independent})", order[i]),
+        ));
+    }
+    if let Some(k) = jac.iter().position(|v| !v.is_finite()) {
+        let (i, j) = (k / dim, k % dim);
+        return Err(not_finite(
+            model,
+            format!("jacobian[{i}][{j}] (d rhs[{i}] / d {})", order[j]),
+        ));
+    }
+    if !hamiltonian.is_finite() {
+        return Err(not_finite(model, "the Hamiltonian".to_string()));
+    }
+    Ok(Evaluation {
+        model: model.name().to_string(),
+        order: order.iter().map(|s| s.to_string()).collect(),
+        rhs,
+        jacobian: jac.chunks(dim).map(<[f64]>::to_vec).collect(),
+        hamiltonian,
+    })
 }
 
-/// The independent variable, `y` and `p` of a point (the parsed input JSON),
-/// every user mistake an `Err` naming the offending key.
+/// The independent variable, `y` and `p` of a point in `costate eval`'s
+/// format (every declared name exactly once, nothing else).
 pub fn point_values(
     model: &dyn Model,
     point: &Value,
@@ -194,7 +241,8 @@ pub fn point_values(
             }
             k => {
                 return Err(CliError::new(format!(
-                    "unknown key '{k}' in the point (expected t, state, costate, params)"
+                    "unknown key {} in the point (expected t, state, costate, params)",
+                    quoted(k)
                 )))
             }
         }
@@ -234,41 +282,6 @@ pub fn point_values(
     fill(model, point, "params", &sections, &mut p)?;
     Ok((t, y, p))
 }
-
-fn evaluation(
-    model: &dyn Model,
-    independent: &str,
-    rhs: Vec<f64>,
-    jac: Vec<f64>,
-    hamiltonian: f64,
-) -> Result<Evaluation, CliError> {
-    let dim = model.dim();
-    let order = model.order();
-    if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
-        return Err(not_finite(
-            model,
-            format!("rhs[{i}] (d {}/d {independent})", order[i]),
-        ));
-    }
-    if let Some(k) = jac.iter().position(|v| !v.is_finite()) {
-        let (i, j) = (k / dim, k % dim);
-        return Err(not_finite(
-            model,
-            format!("jacobian[{i}][{j}] (d rhs[{i}] / d {})", order[j]),
-        ));
-    }
-    if !hamiltonian.is_finite() {
-        return Err(not_finite(model, "the Hamiltonian".to_string()));
-    }
-    Ok(Evaluation {
-        model: model.name().to_string(),
-        order: order.iter().map(|s| s.to_string()).collect(),
-        rhs,
-        jacobian: jac.chunks(dim).map(<[f64]>::to_vec).collect(),
-        hamiltonian,
-    })
-}
-
 fn not_finite(model: &dyn Model, what: String) -> CliError {
     CliError::new(format!(
         "model {} is not finite at this point: {what} evaluates to a non-finite number \
@@ -345,11 +358,12 @@ fn fill(
                 .iter()
                 .find(|(other, slots)| *other != section && slots.iter().any(|s| s.name == key));
             let hint = match home {
-                Some((other, _)) => format!("; '{key}' belongs under \"{other}\""),
+                Some((other, _)) => format!("; {} belongs under \"{other}\"", quoted(key)),
                 None => String::new(),
             };
             return Err(CliError::new(format!(
-                "{section}: unknown name '{key}' for model {} (expected {}){hint}",
+                "{section}: unknown name {} for model {} (expected {}){hint}",
+                quoted(key),
                 model.name(),
                 names()
             )));
@@ -418,7 +432,7 @@ fn kind(value: &Value) -> String {
         Value::Null => "null".to_string(),
         Value::Bool(b) => format!("the boolean {b}"),
         Value::Number(x) => format!("the number {x}"),
-        Value::String(s) => format!("the string {s:?}"),
+        Value::String(s) => format!("the string {}", quoted(s)),
         Value::Array(a) => format!("an array of {} elements", a.len()),
         Value::Object(_) => "an object".to_string(),
     }

@@ -12,6 +12,7 @@ pub mod propagate;
 mod read;
 pub mod solve;
 pub mod sweep;
+pub mod verify;
 
 pub use read::read_bounded;
 
@@ -73,6 +74,8 @@ pub enum Command {
     Merge(merge::Args),
     /// Plot a figure of a sweep's results against a setting (SVG).
     Plot(plot::Args),
+    /// Compare transcribed paper equations with a model's derived ones.
+    Verify(verify::Args),
 }
 
 /// Run a parsed command line.
@@ -87,5 +90,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),
+        Command::Verify(a) => verify::run(a),
     }
 }

@@ -5,47 +5,11 @@
 
 use std::collections::HashMap;
 
-use super::error::{suggest, ModelError};
+use super::constants::check_constants;
+use super::error::ModelError;
+use super::names::{undeclared, Entity, Role};
 use super::shapes::{ControlDecl, Progress, ShapeChecker};
 use super::spec::{BinOp, Decl, Expr, FunctionKind, Loc, ModelSpec, Name, Shape};
-
-/// What a declared name is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    Independent,
-    Param,
-    Input,
-    State,
-    Costate,
-    Let,
-    Control,
-    Function,
-}
-
-impl Role {
-    fn describe(self) -> &'static str {
-        match self {
-            Role::Independent => "the independent variable",
-            Role::Param => "a parameter",
-            Role::Input => "a time-dependent input",
-            Role::State => "a state",
-            Role::Costate => "a costate",
-            Role::Let => "a `let` definition",
-            Role::Control => "a control",
-            Role::Function => "a boundary or switching function",
-        }
-    }
-}
-
-/// A declared name: its role, shape, where it was declared and its index in the
-/// list of its role (for a costate: the index of its state).
-#[derive(Debug, Clone)]
-pub struct Entity {
-    pub role: Role,
-    pub shape: Shape,
-    pub loc: Loc,
-    pub index: usize,
-}
 
 /// A state with its costate.
 #[derive(Debug, Clone)]
@@ -93,7 +57,7 @@ pub struct Checked<'a> {
 }
 
 /// Check a specification. All errors found are returned, not just the first.
-pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
+pub fn validate(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
     let mut errors = Vec::new();
     let mut names: HashMap<String, Entity> = HashMap::new();
     let mut independent: Option<(Name, Loc)> = None;
@@ -348,6 +312,22 @@ pub fn check(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
         .map(|p| shape_of(*p))
         .collect();
 
+    for value in lets
+        .iter()
+        .map(|(_, v)| *v)
+        .chain(controls.iter().map(|(_, _, v)| *v))
+        .chain(std::iter::once(hamiltonian))
+        .chain(functions.iter().map(|f| f.value))
+    {
+        check_constants(value, &mut errors);
+    }
+    if errors.is_empty() && !mentions_costate(hamiltonian, &lets, &names) {
+        errors.push(ModelError::new(
+            hamiltonian.loc(),
+            "the Hamiltonian contains no costate, so the state equations `x' = dH/dlam` are all zero: write it as `lam_x*(rate of x) + ...`, each costate times its state's rate (through `let`s if you like)",
+        ));
+    }
+
     let mut samples = HashMap::new();
     for s in sample_decls {
         let Some(entity) = names.get(&s.name.text) else {
@@ -473,22 +453,6 @@ fn duplicate(name: &Name, role: Role, prev: &Entity) -> ModelError {
         .note(prev.loc, format!("`{}` first declared here", name.text))
 }
 
-pub(super) fn undeclared(name: &Name, names: &HashMap<String, Entity>) -> ModelError {
-    let mut message = format!("cannot find `{}` in this model", name.text);
-    // Sorted, so that ties resolve the same way on every build.
-    let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
-    known.sort_unstable();
-    if let Some(s) = suggest(&name.text, known) {
-        message.push_str(&format!("; did you mean `{s}`?"));
-    } else {
-        message.push_str(&format!(
-            "; declare it, for example `param {0};`, `state {0} -> lam_{0};` or `let {0} = ...;`",
-            name.text
-        ));
-    }
-    ModelError::new(name.loc, message)
-}
-
 /// Value of a constant expression (numbers and arithmetic only).
 fn constant(e: &Expr, names: &HashMap<String, Entity>) -> Result<f64, ModelError> {
     Ok(match e {
@@ -525,4 +489,33 @@ fn constant(e: &Expr, names: &HashMap<String, Entity>) -> Result<f64, ModelError
             ))
         }
     })
+}
+
+/// Whether `h`, with the `let`s it uses expanded (the controls are held
+/// fixed, as in the canonical equations), names a costate.
+fn mentions_costate(h: &Expr, lets: &[(Name, &Expr)], names: &HashMap<String, Entity>) -> bool {
+    let mut seen = std::collections::HashSet::new();
+    let mut stack = vec![h];
+    while let Some(e) = stack.pop() {
+        match e {
+            Expr::Number { .. } => {}
+            Expr::Name(n) => match names.get(&n.text) {
+                Some(entity) if entity.role == Role::Costate => return true,
+                Some(entity) if entity.role == Role::Let && seen.insert(entity.index) => {
+                    if let Some((_, value)) = lets.get(entity.index) {
+                        stack.push(value);
+                    }
+                }
+                _ => {}
+            },
+            Expr::Neg { arg, .. } => stack.push(arg),
+            Expr::Binary { lhs, rhs, .. } => {
+                stack.push(rhs);
+                stack.push(lhs);
+            }
+            Expr::Call { args, .. } | Expr::Vector { items: args, .. } => stack.extend(args.iter()),
+            Expr::Index { base, .. } => stack.push(base),
+        }
+    }
+    false
 }
