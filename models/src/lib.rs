@@ -12,6 +12,7 @@ pub mod orbital;
 pub mod polar;
 pub mod registry;
 pub mod sweep;
+pub mod transform;
 
 /// The tutorial (`docs/tutorial.md`), included here so that `cargo test` compiles and runs its examples.
 #[doc = include_str!("../../docs/tutorial.md")]

@@ -5,6 +5,7 @@
 pub mod audit;
 pub mod eval;
 pub mod list;
+pub mod map;
 pub mod merge;
 pub mod missions;
 pub mod plot;
@@ -67,6 +68,8 @@ pub enum Command {
     Missions(missions::Args),
     /// Integrate a model from a point to a value of the independent variable.
     Propagate(propagate::Args),
+    /// Map a point of one model to another through a declared transformation.
+    Map(map::Args),
     /// Solve a mission over a grid of settings (resumable, parallel, shardable).
     Sweep(sweep::Args),
     /// Join the results of a sweep's shards.
@@ -84,6 +87,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Solve(a) => solve::run(a),
         Command::Missions(a) => missions::run(a),
         Command::Propagate(a) => propagate::run(a),
+        Command::Map(a) => map::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),
