@@ -41,6 +41,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ),
     ("goddard", include_str!("../../missions/goddard.toml")),
     ("turnpike", include_str!("../../missions/turnpike.toml")),
+    (
+        "veubeke-transfer",
+        include_str!("../../missions/veubeke-transfer.toml"),
+    ),
 ];
 
 /// Names of the missions `costate solve` knows.
@@ -50,6 +54,7 @@ pub const MISSIONS: &[&str] = &[
     "double-integrator",
     "goddard",
     "turnpike",
+    "veubeke-transfer",
 ];
 
 /// A declared mission bound to the registry, with its settings and solve options.

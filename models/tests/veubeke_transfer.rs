@@ -1,0 +1,175 @@
+//! The `veubeke-transfer` mission (de Veubeke 1966, model `polar_veubeke`):
+//! burn-coast-burn from the circular orbit r = 1 to r = 1.5, a = 0.1, c = 0.5,
+//! open time and angle.
+//!
+//! 1. It converges from the file's guesses (derived from the impulsive Hohmann
+//!    transfer) to scaled residuals below 1e-10; the final orbit is circular at
+//!    r = 1.5 (z = 1/sqrt(1.5), e = 0); the characteristic velocity is at least
+//!    the impulsive Hohmann Delta v (no finite-thrust transfer does better) and
+//!    within 0.5 % of it; the relight is near the apocenter.
+//! 2. Along the solution the relight signal (1.18) is >= 0 on the burns and
+//!    < 0 on the coast (so the switch times are the cutoff and the relight, not
+//!    some other zero), and H = 0.
+//! 3. The same transfer with the cutoff and the relight as **events** of the
+//!    relight signal converges, from the solution perturbed by 1e-5, to the
+//!    same figures (1e-10).
+//! 4. The first integral (4.16), `z u_theta^2 (A lam_B - B lam_A) = a s exp(Phi/c)`,
+//!    holds along both burns, evaluated through the declared map
+//!    (`costate_models::transform`) with `s = lambda - M` (4.14).
+
+use costate_models::missions;
+use costate_models::registry::find;
+use costate_models::transform::{self, ModelPoint};
+use costate_runtime::shooting::{PartialsMode, Recorder};
+
+const A: f64 = 0.1;
+const C: f64 = 0.5;
+
+fn relight(y: &[f64]) -> f64 {
+    (y[7] * y[7] + y[8] * y[8]).sqrt() + y[4] * y[9] / C
+}
+
+#[test]
+fn veubeke_transfer_converges_to_a_near_hohmann_two_burn_transfer() {
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    let o = &sol.outcome;
+    assert!(o.converged, "{:?}\n{}", o.error, o.report);
+    assert!(o.residual_norm < 1e-10, "{}", o.residual_norm);
+    assert!(o.iterations <= 10, "{}", o.iterations);
+    let f = |n: &str| o.figure(n).unwrap();
+    assert!((f("z_f") - 1.0 / 1.5f64.sqrt()).abs() < 1e-10);
+    assert!(f("e_f").abs() < 1e-10);
+    // Impulsive Hohmann 1 -> 1.5 (GM = 1): the lower bound of any transfer.
+    let hohmann = ((2.0 * 1.5 / 2.5f64).sqrt() - 1.0)
+        + ((1.0 / 1.5f64).sqrt() - (2.0 / (1.5 * 2.5f64)).sqrt());
+    let phi = f("phi_total");
+    println!("phi_total = {phi:.10}, Hohmann {hohmann:.10}");
+    assert!(phi > hohmann && phi < 1.005 * hohmann, "{phi} vs {hohmann}");
+    assert!((phi - C * f("mu_f").ln()).abs() < 1e-14);
+    assert!(f("phi_cutoff") > 0.0 && f("phi_cutoff") < phi);
+    assert_eq!(
+        f("phi_cutoff"),
+        f("phi_relight"),
+        "Phi is constant on the coast"
+    );
+    let rel = f("theta_relight");
+    assert!(
+        (rel - std::f64::consts::PI).abs() < 0.5,
+        "relight at theta = {rel}"
+    );
+    assert!(f("theta_cutoff") < rel && rel < f("theta_f"));
+    assert!(f("relight_f").abs() < 1e-10 && f("hamiltonian_f").abs() < 1e-10);
+
+    // 2. the switching structure along the solution
+    let plan = m.mission.plan().unwrap();
+    let sys = plan.system(PartialsMode::Integrated);
+    let mut rec = Recorder::new(4);
+    sys.problem.shoot_observed(&sol.z, false, &mut rec).unwrap();
+    let (pm, om) = (
+        find("polar_veubeke").unwrap(),
+        find("orbital_veubeke").unwrap(),
+    );
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    p[pm.param_slot("xi").unwrap()] = 1.0;
+    let (mut burns, mut coast, mut worst_4_16) = (0, 0, 0.0f64);
+    let (t1, t2) = (f("t_cutoff"), f("t_relight"));
+    for s in &rec.samples {
+        let g = relight(&s.y);
+        let interior = s.t > t1 + 1e-3 && s.t < t2 - 1e-3;
+        match s.arc {
+            1 => {
+                coast += 1;
+                assert!(g < 1e-12, "coasting needs (1.18) <= 0: {g} at t = {}", s.t);
+                if interior {
+                    assert!(g < 0.0, "{g} at t = {}", s.t);
+                }
+            }
+            _ => {
+                burns += 1;
+                assert!(
+                    g > -1e-10,
+                    "thrusting needs (1.18) >= 0: {g} at t = {}",
+                    s.t
+                );
+                // 4. (4.16) through the map
+                let x = ModelPoint {
+                    t: s.t,
+                    y: s.y.clone(),
+                    p: p.clone(),
+                };
+                let o = transform::map(pm, om, &x).unwrap();
+                let (phi, y) = (o.t, &o.y);
+                let (th, z, ca, cb, lt, la, lb) = (y[1], y[2], y[3], y[4], y[5], y[8], y[9]);
+                assert!(lt.abs() < 1e-9, "open time: lam_t = -H = 0, got {lt}");
+                let u = z + ca * th.cos() + cb * th.sin();
+                let lam = (s.y[7] * s.y[7] + s.y[8] * s.y[8]).sqrt();
+                let s_416 = lam - om.hamiltonian(o.t, &o.y, &o.p); // (4.14)
+                let lhs = z * u * u * (ca * lb - cb * la);
+                let rhs = A * s_416 * (phi / C).exp();
+                worst_4_16 = worst_4_16.max((lhs - rhs).abs());
+            }
+        }
+    }
+    println!("(4.16) along the burns: max |lhs - rhs| = {worst_4_16:.1e}");
+    assert!(burns > 10 && coast > 10);
+    assert!(worst_4_16 < 1e-9, "{worst_4_16}");
+}
+
+#[test]
+fn the_event_form_converges_to_the_same_transfer() {
+    let m = missions::load("veubeke-transfer").unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged);
+    let text = missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "veubeke-transfer")
+        .unwrap()
+        .1;
+    let signal = "sqrt(lam_ur^2 + lam_utheta^2) + mu*lam_mu/c";
+    let mut events = String::new();
+    for line in text.lines() {
+        let l = line.trim_start();
+        if l.starts_with("{ name = \"t1\"")
+            || l.starts_with("{ name = \"t2\"")
+            || l.starts_with("{ name = \"cutoff\"")
+            || l.starts_with("{ name = \"relight\"")
+        {
+            continue;
+        }
+        let line = match l {
+            "end = { at = \"t1\" }" => {
+                format!("end = {{ event = \"{signal}\", direction = \"falling\", max = \"100\" }}")
+            }
+            "end = { at = \"t2\" }" => {
+                format!("end = {{ event = \"{signal}\", direction = \"rising\", max = \"100\" }}")
+            }
+            _ => line.to_string(),
+        };
+        events.push_str(&line);
+        events.push('\n');
+    }
+    let mut ev = missions::Mission::from_toml("events.toml", &events).unwrap();
+    let start: Vec<(String, f64)> = o
+        .unknowns
+        .iter()
+        .map(|(n, v)| (n.clone(), v * (1.0 + 1e-5) + 1e-7))
+        .collect();
+    ev.warm_start(&start).unwrap();
+    let (e, _) = ev.solve().unwrap();
+    assert!(e.converged, "{:?}\n{}", e.error, e.report);
+    assert!(e.residual_norm < 1e-10);
+    for name in [
+        "phi_total",
+        "phi_cutoff",
+        "theta_cutoff",
+        "t_relight",
+        "theta_f",
+        "tf",
+    ] {
+        let (a, b) = (o.figure(name).unwrap(), e.figure(name).unwrap());
+        assert!((a - b).abs() < 1e-10, "{name}: {a} vs {b}");
+    }
+}
