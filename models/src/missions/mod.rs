@@ -168,6 +168,7 @@ impl Mission {
                 .map(|p| plot::Panel {
                     title: &p.title,
                     y_label: &p.y_label,
+                    x: p.x.as_deref(),
                     series: p.series.iter().map(|(c, l)| (c, l.as_str())).collect(),
                 })
                 .collect();

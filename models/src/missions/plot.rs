@@ -7,11 +7,13 @@ use plotters::prelude::*;
 
 use super::Table;
 
-/// One panel: several columns against the shared x column.
+/// One panel: several columns against its own x column or the shared one.
 #[derive(Debug, Clone)]
 pub struct Panel<'a> {
     pub title: &'a str,
     pub y_label: &'a str,
+    /// This panel's x column (`None`: the shared one).
+    pub x: Option<&'a str>,
     /// `(column, legend)` pairs.
     pub series: Vec<(&'a str, &'a str)>,
 }
@@ -23,15 +25,18 @@ const COLORS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
-/// Stacks `panels` vertically, each plotting its columns against column `x`.
+/// Stacks `panels` vertically, each plotting its columns against its own x
+/// column or, without one, column `x`.
 pub fn write_svg(table: &Table, x: &str, panels: &[Panel<'_>], path: &Path) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("cannot draw {}: {e}", path.display());
-    let xs = table.column(x).ok_or_else(|| format!("no column `{x}`"))?;
-    let (x0, x1) = range(&xs);
+    let shared = x;
     let root = SVGBackend::new(path, (900, 300 * panels.len() as u32)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
     let areas = root.split_evenly((panels.len(), 1));
     for (panel, area) in panels.iter().zip(&areas) {
+        let x = panel.x.unwrap_or(shared);
+        let xs = table.column(x).ok_or_else(|| format!("no column `{x}`"))?;
+        let (x0, x1) = range(&xs);
         let mut cols = Vec::new();
         for (c, legend) in &panel.series {
             cols.push((
