@@ -7,6 +7,7 @@
 pub mod cartesian;
 pub mod classic;
 pub mod cli;
+pub mod coast;
 pub mod missions;
 pub mod orbital;
 pub mod polar;

@@ -13,6 +13,10 @@
 //! 3. The same transfer with the cutoff and the relight as **events** of the
 //!    relight signal converges, from the solution perturbed by 1e-5, to the
 //!    same figures (1e-10).
+//! 5. The coast of the solution by the orbital transfer of variables
+//!    (`costate_models::coast`) equals the integrated coast (1e-10), and the
+//!    relight test (3.12)-(3.17) at its cutoff predicts the relight angle the
+//!    shooting found (asymmetric relight, 1e-8).
 //! 4. The first integral (4.16), `z u_theta^2 (A lam_B - B lam_A) = a s exp(Phi/c)`,
 //!    holds along both burns, evaluated through the declared map
 //!    (`costate_models::transform`) with `s = lambda - M` (4.14).
@@ -172,4 +176,37 @@ fn the_event_form_converges_to_the_same_transfer() {
         let (a, b) = (o.figure(name).unwrap(), e.figure(name).unwrap());
         assert!((a - b).abs() < 1e-10, "{name}: {a} vs {b}");
     }
+}
+
+#[test]
+fn the_coast_is_a_transfer_of_variables() {
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    let o = &sol.outcome;
+    let plan = m.mission.plan().unwrap();
+    let sys = plan.system(PartialsMode::Integrated);
+    let traj = sys.problem.shoot(&sol.z, false).unwrap();
+    let pm = find("polar_veubeke").unwrap();
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    // the boundaries: end of burn1 (cutoff) and end of the coast (relight)
+    let cut = &traj.arcs[0].end;
+    let rel = &traj.arcs[1].end;
+    let yc: [f64; 10] = cut.y.as_slice().try_into().unwrap();
+    let yr: [f64; 10] = rel.y.as_slice().try_into().unwrap();
+    let h = pm.hamiltonian(cut.t, &yc, &p);
+    let (t2, y2) = costate_models::coast::coast_to(cut.t, &yc, h, yr[1]).unwrap();
+    let mut worst = ((t2 - rel.t) / rel.t).abs();
+    for (a, b) in y2.iter().zip(&yr) {
+        worst = worst.max((a - b).abs() / (1.0 + b.abs()));
+    }
+    println!("coast by transfer of variables vs integrated: {worst:.1e}");
+    assert!(worst < 1e-10, "{worst:e}");
+    let (kind, sigma, th_r) = costate_models::coast::relight_angle(&yc).unwrap();
+    let th_sol = o.figure("theta_relight").unwrap();
+    println!("relight {kind:?}, sigma = {sigma}, theta_r = {th_r} (solution {th_sol})");
+    // (3.12)-(3.17) at the cutoff predict the relight the shooting found.
+    assert_eq!(kind, costate_models::coast::Relight::Asymmetric);
+    assert!((th_r - th_sol).abs() < 1e-8, "{th_r} vs {th_sol}");
 }

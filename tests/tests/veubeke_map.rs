@@ -193,3 +193,40 @@ fn refusals() {
     let e = transform::map(om, pm, &o).unwrap_err();
     assert!(e.contains("u_theta"), "{e}");
 }
+
+#[test]
+fn coasts_by_transfer_of_variables_equal_integration() {
+    use costate_models::coast;
+    let pm = polar();
+    let mut rng = StdRng::seed_from_u64(3);
+    let mut worst = 0.0f64;
+    for k in 0..6 {
+        let mut x = random_polar(&mut rng);
+        x.p = polar_params(0.1, 0.5, 0.0);
+        // open time: lam_theta = A lam_B - B lam_A makes L = 0 (1.5), so H0 = 0 (1.10)
+        let y: [f64; 10] = x.y.clone().try_into().unwrap();
+        let o = coast::Orbit::of(&y).unwrap();
+        x.y[6] = o.a * o.lam_b - o.b * o.lam_a;
+        let h = pm.hamiltonian(x.t, &x.y, &x.p);
+        assert!(h.abs() < 1e-13, "H = {h}");
+        // up to two revolutions, so that Kepler's equation is unwrapped
+        let span = 1.0 + 5.0 * k as f64;
+        let end = propagate(pm, &x, x.t + span);
+        let y0: [f64; 10] = x.y.clone().try_into().unwrap();
+        let (t2, y2) = coast::coast_to(x.t, &y0, h, end.y[1]).unwrap();
+        worst = worst.max(rel(t2, end.t));
+        for (a, b) in y2.iter().zip(&end.y) {
+            worst = worst.max(rel(*a, *b));
+        }
+    }
+    println!("coast transfer of variables vs integration: {worst:.1e}");
+    assert!(worst < 1e-10, "{worst:e}");
+    // H != 0 (lambda_t != 0): the costates are not orbital constants; refused
+    let mut x = random_polar(&mut rng);
+    x.p = polar_params(0.1, 0.5, 0.0);
+    let y: [f64; 10] = x.y.clone().try_into().unwrap();
+    let h = pm.hamiltonian(x.t, &x.y, &x.p);
+    assert!(h.abs() > 1e-6);
+    let e = coast::coast_to(x.t, &y, h, y[1] + 1.0).unwrap_err();
+    assert!(e.contains("open time"), "{e}");
+}
