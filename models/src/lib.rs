@@ -8,6 +8,7 @@ pub mod cartesian;
 pub mod classic;
 pub mod cli;
 pub mod coast;
+pub mod domains;
 pub mod missions;
 pub mod orbital;
 pub mod polar;
