@@ -61,3 +61,64 @@ pub fn boundaries(e: f64, f: f64) -> [f64; 2] {
     let q = 1.0 / (1.0 + e * f.cos()).sqrt();
     [(f.tan() * (1.0 + q)).atan(), (f.tan() * (1.0 - q)).atan()]
 }
+
+/// Draws the figure (2 for `e = 0.64`, 3 for `e = 0`): grid points of positive
+/// generated `ds/dPhi` as dots (the paper's hatching) over `f` and `psi` in
+/// degrees, with the analytic boundaries (6.3) as curves. Written atomically
+/// by the caller's path handling (`costate veubeke-domains`).
+pub fn write_svg(
+    model: &dyn Model,
+    p: &[f64],
+    e: f64,
+    path: &std::path::Path,
+) -> Result<(), String> {
+    use plotters::prelude::*;
+    let err = |x: &dyn std::fmt::Display| format!("cannot draw {}: {x}", path.display());
+    let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| err(&x))?;
+    let title = format!("positive initial switching-function gradient, e = {e}");
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(48)
+        .build_cartesian_2d(-180.0..180.0, -90.0..90.0)
+        .map_err(|x| err(&x))?;
+    chart
+        .configure_mesh()
+        .x_desc("f(a) (deg)")
+        .y_desc("psi(a) (deg)")
+        .draw()
+        .map_err(|x| err(&x))?;
+    let mut dots = Vec::new();
+    for i in 0..120 {
+        let f = (-178.5 + 3.0 * i as f64).to_radians();
+        for j in 0..60 {
+            let psi = (-88.5 + 3.0 * j as f64).to_radians();
+            let y = initial_point(1.0, e, f, psi)?;
+            if initial_gradient(model, 0.0, &y, p) > 0.0 {
+                dots.push((f.to_degrees(), psi.to_degrees()));
+            }
+        }
+    }
+    chart
+        .draw_series(
+            dots.iter()
+                .map(|&c| Circle::new(c, 1, RGBColor(120, 120, 120).filled())),
+        )
+        .map_err(|x| err(&x))?;
+    for (k, color) in [(0usize, RGBColor(214, 39, 40)), (1, RGBColor(31, 119, 180))] {
+        // each branch of (6.3), split where tan f is singular
+        for (lo, hi) in [(-179.9, -90.1), (-89.9, 89.9), (90.1, 179.9)] {
+            let pts: Vec<(f64, f64)> = (0..=400)
+                .map(|i| lo + (hi - lo) * i as f64 / 400.0)
+                .map(|fd: f64| (fd, boundaries(e, fd.to_radians())[k].to_degrees()))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .map_err(|x| err(&x))?;
+        }
+    }
+    root.present().map_err(|x| err(&x))?;
+    Ok(())
+}

@@ -131,3 +131,17 @@ fn limit_of_the_lower_boundary_at_f_pi_2_is_e_over_2() {
     let b = domains::boundaries(e, f)[1].tan();
     assert!((b - e / 2.0).abs() < 1e-5, "{b}");
 }
+
+#[test]
+fn the_figures_are_drawn() {
+    let (m, p) = orbital();
+    let dir = std::env::temp_dir().join(format!("costate-veubeke-domains-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (e, name) in [(0.64, "figure2.svg"), (0.0, "figure3.svg")] {
+        let path = dir.join(name);
+        domains::write_svg(m, &p, e, &path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains(&format!("e = {e}")) && svg.contains("<circle"));
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

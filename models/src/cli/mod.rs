@@ -3,6 +3,7 @@
 //! and picks the exit code (user input never panics).
 
 pub mod audit;
+pub mod domains;
 pub mod eval;
 pub mod list;
 pub mod map;
@@ -68,6 +69,8 @@ pub enum Command {
     Missions(missions::Args),
     /// Integrate a model from a point to a value of the independent variable.
     Propagate(propagate::Args),
+    /// Plot de Veubeke's figures 2 and 3 (positive initial switching-function gradient).
+    VeubekeDomains(domains::Args),
     /// Map a point of one model to another through a declared transformation.
     Map(map::Args),
     /// Solve a mission over a grid of settings (resumable, parallel, shardable).
@@ -88,6 +91,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Missions(a) => missions::run(a),
         Command::Propagate(a) => propagate::run(a),
         Command::Map(a) => map::run(a),
+        Command::VeubekeDomains(a) => domains::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Merge(a) => merge::run(a),
         Command::Plot(a) => plot::run(a),
