@@ -17,6 +17,9 @@
 //!    (`costate_models::coast`) equals the integrated coast (1e-10), and the
 //!    relight test (3.12)-(3.17) at its cutoff predicts the relight angle the
 //!    shooting found (asymmetric relight, 1e-8).
+//! 6. The same transfer in orbital parameters (`orbital_veubeke`, coast as the
+//!    closed-form junction (3.12), (3.17)) converges from the mapped polar
+//!    solution to the same figures and mapped costates (1e-8).
 //! 4. The first integral (4.16), `z u_theta^2 (A lam_B - B lam_A) = a s exp(Phi/c)`,
 //!    holds along both burns, evaluated through the declared map
 //!    (`costate_models::transform`) with `s = lambda - M` (4.14).
@@ -209,4 +212,79 @@ fn the_coast_is_a_transfer_of_variables() {
     // (3.12)-(3.17) at the cutoff predict the relight the shooting found.
     assert_eq!(kind, costate_models::coast::Relight::Asymmetric);
     assert!((th_r - th_sol).abs() < 1e-8, "{th_r} vs {th_sol}");
+}
+
+/// 6. The same transfer in orbital parameters: `orbital_veubeke` burns in Phi,
+/// the coast as the closed-form junction (3.12), (3.17) with Kepler's time
+/// (fixture `veubeke-transfer-orbital.toml`), started from the polar solution's
+/// departure point mapped through the declared transformation (costates scaled
+/// to the fixture's `M(Phi_f) = 1`) and perturbed by 1e-4: it converges to the
+/// polar solution, figures and mapped costates to 1e-8.
+#[test]
+fn the_orbital_parameter_form_converges_to_the_polar_solution() {
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    let o = &sol.outcome;
+    let plan = m.mission.plan().unwrap();
+    let traj = plan
+        .system(PartialsMode::Integrated)
+        .problem
+        .shoot(&sol.z, false)
+        .unwrap();
+    let (pm, om) = (
+        find("polar_veubeke").unwrap(),
+        find("orbital_veubeke").unwrap(),
+    );
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    p[pm.param_slot("xi").unwrap()] = 1.0;
+    let start = &traj.arcs[0].start;
+    let x = ModelPoint {
+        t: start.t,
+        y: start.y.clone(),
+        p,
+    };
+    let img = transform::map(pm, om, &x).unwrap();
+    // polar scaling lam_mu(tf) = -1 is M(Phi_f) = mu_f / c; the fixture's is M(Phi_f) = 1
+    let scale = C / o.figure("mu_f").unwrap();
+    let names = ["lam_t0", "cap_lam_theta0", "lam_z0", "lam_a0", "lam_b0"];
+    let mapped: Vec<f64> = (5..10).map(|i| img.y[i] * scale).collect();
+    let mut guess: Vec<(String, f64)> = names
+        .iter()
+        .zip(&mapped)
+        .map(|(n, v)| (n.to_string(), v * (1.0 + 1e-4) + 1e-6))
+        .collect();
+    guess.push((
+        "phi_c".into(),
+        o.figure("phi_cutoff").unwrap() * (1.0 + 1e-4),
+    ));
+    guess.push((
+        "phi_f".into(),
+        o.figure("phi_total").unwrap() * (1.0 - 1e-4),
+    ));
+    let mut orb = missions::Mission::from_toml(
+        "veubeke-transfer-orbital.toml",
+        include_str!("veubeke-transfer-orbital.toml"),
+    )
+    .unwrap();
+    orb.warm_start(&guess).unwrap();
+    let (r, _) = orb.solve().unwrap();
+    assert!(r.converged, "{:?}\n{}", r.error, r.report);
+    assert!(r.residual_norm < 1e-10);
+    for (a, b) in [
+        ("phi_total", "phi_total"),
+        ("phi_cutoff", "phi_cutoff"),
+        ("theta_cutoff", "theta_cutoff"),
+        ("theta_f", "theta_f"),
+        ("tf", "tf"),
+    ] {
+        let (u, v) = (o.figure(a).unwrap(), r.figure(b).unwrap());
+        println!("{a}: polar {u:.12}, orbital {v:.12}");
+        assert!((u - v).abs() < 1e-8 * (1.0 + u.abs()), "{a}: {u} vs {v}");
+    }
+    for (n, v) in names.iter().zip(&mapped) {
+        let u = r.unknowns.iter().find(|(k, _)| k == n).unwrap().1;
+        assert!((u - v).abs() < 1e-8, "{n}: orbital {u} vs mapped polar {v}");
+    }
 }
