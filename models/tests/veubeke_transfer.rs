@@ -13,6 +13,9 @@
 //! 3. The same transfer with the cutoff and the relight as **events** of the
 //!    relight signal converges, from the solution perturbed by 1e-5, to the
 //!    same figures (1e-10).
+//! 4. The first integral (4.16), `z u_theta^2 (A lam_B - B lam_A) = a s exp(Phi/c)`,
+//!    holds along both burns, evaluated through the declared map
+//!    (`costate_models::transform`) with `s = lambda - M` (4.14).
 //! 5. The coast of the solution by the orbital transfer of variables
 //!    (`costate_models::coast`) equals the integrated coast (1e-10), and the
 //!    relight test (3.12)-(3.17) at its cutoff predicts the relight angle the
@@ -20,9 +23,6 @@
 //! 6. The same transfer in orbital parameters (`orbital_veubeke`, coast as the
 //!    closed-form junction (3.12), (3.17)) converges from the mapped polar
 //!    solution to the same figures and mapped costates (1e-8).
-//! 4. The first integral (4.16), `z u_theta^2 (A lam_B - B lam_A) = a s exp(Phi/c)`,
-//!    holds along both burns, evaluated through the declared map
-//!    (`costate_models::transform`) with `s = lambda - M` (4.14).
 
 use costate_models::missions;
 use costate_models::registry::find;
@@ -214,7 +214,7 @@ fn the_coast_is_a_transfer_of_variables() {
     assert!((th_r - th_sol).abs() < 1e-8, "{th_r} vs {th_sol}");
 }
 
-/// 6. The same transfer in orbital parameters: `orbital_veubeke` burns in Phi,
+/// Item 6 of the module documentation. The same transfer in orbital parameters: `orbital_veubeke` burns in Phi,
 /// the coast as the closed-form junction (3.12), (3.17) with Kepler's time
 /// (fixture `veubeke-transfer-orbital.toml`), started from the polar solution's
 /// departure point mapped through the declared transformation (costates scaled
@@ -287,4 +287,27 @@ fn the_orbital_parameter_form_converges_to_the_polar_solution() {
         let u = r.unknowns.iter().find(|(k, _)| k == n).unwrap().1;
         assert!((u - v).abs() < 1e-8, "{n}: orbital {u} vs mapped polar {v}");
     }
+}
+
+/// The finite-thrust loss shrinks as the thrust grows: `phi_total` decreases
+/// with `a` towards the impulsive Hohmann value, and the solve converges from
+/// the same (Hohmann-derived) guesses for these settings.
+#[test]
+fn the_gravity_loss_decreases_with_the_thrust() {
+    let hohmann = ((2.0 * 1.5 / 2.5f64).sqrt() - 1.0)
+        + ((1.0 / 1.5f64).sqrt() - (2.0 / (1.5 * 2.5f64)).sqrt());
+    let mut last = f64::INFINITY;
+    for a in [0.05, 0.1, 0.3] {
+        let mut m = missions::load("veubeke-transfer").unwrap();
+        m.set("a", a).unwrap();
+        let (o, _) = m.solve().unwrap();
+        assert!(o.converged, "a = {a}: {:?}", o.error);
+        let phi = o.figure("phi_total").unwrap();
+        assert!(
+            phi < last && phi > hohmann,
+            "a = {a}: {phi} (previous {last})"
+        );
+        last = phi;
+    }
+    assert!(last - hohmann < 1e-4, "{last} vs {hohmann}");
 }
