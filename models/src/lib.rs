@@ -7,11 +7,14 @@
 pub mod cartesian;
 pub mod classic;
 pub mod cli;
+pub mod coast;
+pub mod domains;
 pub mod missions;
 pub mod orbital;
 pub mod polar;
 pub mod registry;
 pub mod sweep;
+pub mod transform;
 
 /// The tutorial (`docs/tutorial.md`), included here so that `cargo test` compiles and runs its examples.
 #[doc = include_str!("../../docs/tutorial.md")]

@@ -48,6 +48,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
         "space-tug-exact",
         include_str!("../../missions/space-tug-exact.toml"),
     ),
+    (
+        "veubeke-transfer",
+        include_str!("../../missions/veubeke-transfer.toml"),
+    ),
 ];
 
 /// Names of the missions `costate solve` knows.
@@ -60,6 +64,7 @@ pub const MISSIONS: &[&str] = &[
     "dubins",
     "space-tug",
     "space-tug-exact",
+    "veubeke-transfer",
 ];
 
 /// A declared mission bound to the registry, with its settings and solve options.
@@ -229,6 +234,7 @@ impl Mission {
                 .map(|p| plot::Panel {
                     title: &p.title,
                     y_label: &p.y_label,
+                    x: p.x.as_deref(),
                     series: p.series.iter().map(|(c, l)| (c, l.as_str())).collect(),
                 })
                 .collect();
