@@ -349,6 +349,22 @@ impl<'m> Builder<'m> {
                 ));
             }
         }
+        // The inputs' time derivatives (the explicit t-dependence of H at a
+        // free final time), differentiated on the same graph.
+        let t_slot = self.settings.values().len();
+        let rate_outs: Vec<ExprId> = input_outs
+            .iter()
+            .map(|&e| input_scope.derivative(e, t_slot))
+            .collect();
+        let input_rates = (!input_outs.is_empty()).then(|| {
+            let f = InputFn::new(
+                input_scope.tape(&rate_outs),
+                input_slots.clone(),
+                &self.settings.values(),
+            );
+            let c: InputClosure = Arc::new(move |t: f64, p: &mut [f64]| f.write(t, p));
+            c
+        });
         let inputs = (!input_outs.is_empty()).then(|| {
             let f = InputFn::new(
                 input_scope.tape(&input_outs),
@@ -362,6 +378,7 @@ impl<'m> Builder<'m> {
             values,
             unknowns,
             inputs,
+            input_rates,
         }
     }
 

@@ -133,6 +133,8 @@ pub struct ArcParams {
     /// `(slot in p, unknown index)`.
     pub unknowns: Vec<(usize, usize)>,
     pub inputs: Option<InputClosure>,
+    /// `d input / dt`, written into the input slots (the others untouched).
+    pub input_rates: Option<InputClosure>,
 }
 
 impl std::fmt::Debug for ArcParams {
@@ -262,6 +264,23 @@ impl HamiltonianTerm {
             for j in 0..n {
                 d.y[j] += -f[n + j];
                 d.y[n + j] += f[j];
+            }
+            // Explicit time dependence through the inputs: dH/dt = sum over
+            // input slots s of (dH/dp_s)(dp_s/dt), with the canonical
+            // dH/dp_s = sum_j lambda_j d(x_j')/dp_s (H = lambda . x', the
+            // control at its maximum, so its own dependence on p drops out).
+            if let Some(rates) = &self.params.input_rates {
+                let np = p.len();
+                let mut pr = vec![0.0; np];
+                rates(t, &mut pr);
+                let mut jac = vec![0.0; y.len() * np];
+                self.model.param_jacobian(t, y, &p, &mut jac);
+                for (s, &rate) in pr.iter().enumerate() {
+                    if rate != 0.0 {
+                        let dh: f64 = (0..n).map(|j| y[n + j] * jac[j * np + s]).sum();
+                        d.t += dh * rate;
+                    }
+                }
             }
         }
         h

@@ -39,10 +39,49 @@ pub const SHIPPED: &[(&str, &str)] = &[
         "double-integrator",
         include_str!("../../missions/double-integrator.toml"),
     ),
+    (
+        "sun-synchronous",
+        include_str!("../../missions/sun-synchronous.toml"),
+    ),
+    (
+        "sun-synchronous-unlimited",
+        include_str!("../../missions/sun-synchronous-unlimited.toml"),
+    ),
+    (
+        "interplanetary",
+        include_str!("../../missions/interplanetary.toml"),
+    ),
+    (
+        "interplanetary-unlimited",
+        include_str!("../../missions/interplanetary-unlimited.toml"),
+    ),
 ];
 
 /// Names of the missions `costate solve` knows.
-pub const MISSIONS: &[&str] = &["max-radius", "geo-min-time", "double-integrator"];
+pub const MISSIONS: &[&str] = &[
+    "max-radius",
+    "geo-min-time",
+    "double-integrator",
+    "sun-synchronous",
+    "sun-synchronous-unlimited",
+    "interplanetary",
+    "interplanetary-unlimited",
+];
+
+/// TN D-5117's rate-limited missions and their twins without the rate limit.
+///
+/// The figure `payload_unlimited` of the first is the payload that the second,
+/// with the same settings (the same vehicle and mission), injects at Centaur
+/// propellant depletion: the twin's `payload` setting is varied by a secant
+/// until its minimum time `tf` equals the setting `t_dep`. This is the same
+/// formulation as the calibration of the rate-limited mission (whose
+/// `centaur_burnout_mass` is set so that it injects its `payload` at `t_dep`);
+/// the mass history depends on `centaur_burnout_mass + payload` only, so the
+/// difference of the two payloads is the payload the rate limit costs.
+pub const TWINS: &[(&str, &str)] = &[
+    ("sun-synchronous", "sun-synchronous-unlimited"),
+    ("interplanetary", "interplanetary-unlimited"),
+];
 
 /// A declared mission bound to the registry, with its settings and solve options.
 #[derive(Clone)]
@@ -129,9 +168,82 @@ impl Mission {
         Ok((outcome, table))
     }
 
-    /// Solves and keeps every unknown (multipliers included).
+    /// Solves and keeps every unknown (multipliers included). A mission with
+    /// a twin ([`TWINS`]) also gets the figure `payload_unlimited` (NaN, with
+    /// the reason in the report, when the twin does not converge).
     pub fn solve_full(&self) -> Result<Solution, String> {
-        self.mission.solve(&self.options).map_err(|e| e.to_string())
+        let mut sol = self.mission.solve(&self.options).map_err(|e| e.to_string())?;
+        if let Some((_, twin)) = TWINS.iter().find(|(m, _)| *m == self.name()) {
+            if sol.outcome.converged {
+                let p = match self.twin_payload(twin, &sol.outcome) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        sol.outcome
+                            .report
+                            .push_str(&format!("\npayload_unlimited: {e}\n"));
+                        f64::NAN
+                    }
+                };
+                sol.outcome.figures.push(("payload_unlimited".into(), p));
+            }
+        }
+        Ok(sol)
+    }
+
+    /// This mission's value of a setting.
+    fn setting(&self, name: &str) -> Result<f64, String> {
+        self.parameters()
+            .into_iter()
+            .find(|p| p.name == name)
+            .map(|p| p.value)
+            .ok_or_else(|| format!("mission `{}` has no setting `{name}`", self.name()))
+    }
+
+    /// The payload the twin mission injects at `t_dep` (see [`TWINS`]).
+    fn twin_payload(&self, twin: &str, main: &Outcome) -> Result<f64, String> {
+        let mut t = load(twin)?;
+        t.options = self.options.clone();
+        let is_unknown = |m: &Mission, n: &str| m.mission.spec.unknown.iter().any(|u| u.name.get_ref() == n);
+        let mine = self.parameters();
+        let sets: Vec<(String, f64)> = t
+            .parameters()
+            .iter()
+            .filter(|p| !is_unknown(&t, &p.name) && !is_unknown(self, &p.name))
+            .filter_map(|p| mine.iter().find(|q| q.name == p.name).map(|q| (q.name.clone(), q.value)))
+            .collect();
+        t.set_all(&sets)?;
+        t.warm_start(&main.unknowns)?;
+        let t_dep = self.setting("t_dep")?;
+        let mdot = self.setting("mdot_cent")?;
+        // tf - t_dep of the twin carrying payload p, warm-starting the next solve.
+        let mut miss = |p: f64| -> Result<f64, String> {
+            t.set("payload", p)?;
+            let s = t.solve_full()?;
+            if !s.outcome.converged {
+                return Err(format!(
+                    "the twin `{twin}` does not converge at payload {p} kg: {}",
+                    s.outcome.error.unwrap_or_default()
+                ));
+            }
+            t.warm_start(&s.outcome.unknowns)?;
+            s.outcome
+                .figure("tf")
+                .map(|tf| tf - t_dep)
+                .ok_or_else(|| format!("the twin `{twin}` has no figure `tf`"))
+        };
+        let mut p0 = self.setting("payload")?;
+        let mut f0 = miss(p0)?;
+        // First step: the leftover Centaur propellant converted one to one.
+        let mut p1 = p0 - mdot * f0;
+        for _ in 0..20 {
+            let f1 = miss(p1)?;
+            if f1.abs() < 1e-8 {
+                return Ok(p1);
+            }
+            let p2 = p1 - f1 * (p1 - p0) / (f1 - f0);
+            (p0, f0, p1) = (p1, f1, p2);
+        }
+        Err(format!("the twin `{twin}`: no payload with tf = t_dep in 20 secant steps"))
     }
 
     /// Writes the trajectory table as CSV and the declared plot as SVG into

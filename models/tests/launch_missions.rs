@@ -1,0 +1,146 @@
+//! TN D-5117's sample missions on the mission layer (`models/missions/sun-synchronous.toml`,
+//! `interplanetary.toml` and their unlimited twins; vehicle `models/missions/atlas-centaur.md`).
+//!
+//! The sun-synchronous mission must converge from the appendix-C guesses shipped in its file,
+//! its solution must satisfy the necessary conditions the solve does not impose directly, its
+//! arc structure must be the paper's, and its Newton Jacobian (integrated partials through the
+//! staging arcs, the four phases and the energy event) must equal central differences of whole
+//! trajectories.
+
+use costate_models::missions::{load, Mission};
+use costate_runtime::newton::System;
+use costate_runtime::shooting::PartialsMode;
+
+fn cross(a: &[f64], b: &[f64]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn setting(m: &Mission, name: &str) -> f64 {
+    m.parameters().into_iter().find(|p| p.name == name).unwrap().value
+}
+
+// Arcs of the rate-limited files: sustainer-1..3, coast, centaur-planar (phase 1 after
+// ignition), regular-planar (phase 2), regular-free (phase 3), singular-free (phase 4).
+const PHASE2: usize = 5;
+const PHASE3: usize = 6;
+const PHASE4: usize = 7;
+
+#[test]
+fn sun_synchronous_converges_from_appendix_c_guesses_with_the_papers_arc_structure() {
+    let m = load("sun-synchronous").unwrap();
+    let sol = m.solve_full().unwrap();
+    let o = &sol.outcome;
+    assert!(o.converged, "{:?}", o.error);
+    assert!(o.residual_norm < 1e-10, "residual {}", o.residual_norm);
+    let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("figure {n}"));
+    let (t1, t2, t3, tf) = (fig("t1"), fig("t2"), fig("t3"), fig("tf"));
+    // Table I: t2 - t1 = 0.07 s (a regular planar arc well under a second).
+    assert!(t2 - t1 > 0.0 && t2 - t1 < 1.0, "t2 - t1 = {}", t2 - t1);
+    // A regular unconstrained arc of about ten seconds or more at the rate limit (paper:
+    // 34 s; ours is shorter because the attitude jump at t2 of the unlimited twin is
+    // 18 deg here: the vehicle and start state are not the paper's, docs/launch.md).
+    assert!(t3 - t2 > 10.0 && t3 - t2 < 60.0, "t3 - t2 = {}", t3 - t2);
+    assert!((fig("regular_arc_duration") - (t3 - t2)).abs() < 1e-12);
+    // The calibration: the shipped centaur_burnout_mass makes the rate-limited solution
+    // inject the payload setting (800 kg) at depletion, tf = t_dep = 706.54 s.
+    assert!((tf - setting(&m, "t_dep")).abs() < 1e-5, "tf = {tf}");
+    assert!((fig("payload") - 800.0).abs() < 1e-3);
+    assert!((fig("centaur_burnout_mass") - setting(&m, "centaur_burnout_mass")).abs() == 0.0);
+    // The unlimited twin carries more: the rate-limit payload loss is positive and small
+    // (paper: 20 kg of 820; ours is smaller with the shorter regular arc).
+    let loss = fig("payload_unlimited") - fig("payload");
+    assert!(loss > 0.0 && loss < 40.0, "loss {loss} kg");
+}
+
+#[test]
+fn sun_synchronous_solution_satisfies_the_necessary_conditions() {
+    let m = load("sun-synchronous").unwrap();
+    let sol = m.solve_full().unwrap();
+    assert!(sol.outcome.converged);
+    let plan = m.mission.plan().unwrap();
+    let sys = plan.system(PartialsMode::Integrated);
+    let traj = sys.problem.shoot(&sol.z, false).unwrap();
+    let w_max = setting(&m, "omega_max");
+    // Phase 3 (18 variables: r, v, f, mu, lambda, sigma): the (B5) vector
+    // lambda x v + mu x r - f x sigma is constant, and |f'| = omega_max.
+    let b5 = |y: &[f64]| {
+        sub(
+            add(cross(&y[12..15], &y[3..6]), cross(&y[9..12], &y[0..3])),
+            cross(&y[6..9], &y[15..18]),
+        )
+    };
+    let a = &traj.arcs[PHASE3];
+    let (s, e) = (b5(&a.start.y), b5(&a.end.y));
+    let scale = norm(&s);
+    assert!(norm(&sub(s, e)) < 1e-8 * scale, "B5 {s:?} -> {e:?}");
+    for arc in [PHASE2, PHASE3] {
+        for b in [&traj.arcs[arc].start, &traj.arcs[arc].end] {
+            let rate = norm(&b.f[6..9]);
+            assert!((rate - w_max).abs() < 1e-12, "arc {arc}: |f'| = {rate}");
+        }
+    }
+    // t3: f x sigma = 0 and f = lambda-hat (in the paper's lambda(t0) = 1 units).
+    let y3 = &a.end.y;
+    let lam = norm(&y3[12..15]);
+    assert!(norm(&cross(&y3[6..9], &y3[15..18])) / lam < 1e-9);
+    let cos = dot(&y3[6..9], &y3[12..15]) / lam;
+    assert!(cos.min(1.0).acos() < 1e-4, "angle(f, lambda) at t3 = {}", cos.acos());
+    // Phase 4 (12 variables: r, v, mu, lambda): lambda x v + mu x r is constant.
+    let l = |y: &[f64]| add(cross(&y[9..12], &y[3..6]), cross(&y[6..9], &y[0..3]));
+    let a4 = &traj.arcs[PHASE4];
+    let (s4, e4) = (l(&a4.start.y), l(&a4.end.y));
+    assert!(norm(&sub(s4, e4)) < 1e-8 * norm(&s4), "{s4:?} -> {e4:?}");
+    // ... and it is continuous at t3 (f x sigma = 0 there), i.e. equals the phase-3 (B5).
+    assert!(norm(&sub(s4, e)) < 1e-8 * norm(&s4));
+}
+
+#[test]
+fn sun_synchronous_integrated_partials_equal_central_differences() {
+    let m = load("sun-synchronous").unwrap();
+    let plan = m.mission.plan().unwrap();
+    let k = plan.unknowns.len();
+    assert_eq!(k, plan.conditions.len());
+    // The appendix-C guesses, multipliers by least squares: a point off the solution,
+    // where every arc, junction and switching-time partial is exercised.
+    let mut z = vec![0.0; k];
+    z[..plan.guess.len()].copy_from_slice(&plan.guess);
+    plan.start_multipliers(&mut z);
+    let mut sys = plan.system(PartialsMode::Integrated);
+    let mut r = vec![0.0; k];
+    let mut ji = vec![0.0; k * k];
+    sys.evaluate(&z, &mut r, Some(&mut ji)).unwrap();
+    let mut jd = vec![0.0; k * k];
+    sys.jacobian_by_differences(&z, 1e-5, &mut jd).unwrap();
+    let mut worst = 0.0f64;
+    for i in 0..k {
+        let row = (0..k).fold(0.0f64, |a, j| a.max(ji[i * k + j].abs()));
+        for j in 0..k {
+            let (a, b) = (ji[i * k + j], jd[i * k + j]);
+            let rel = (a - b).abs() / row.max(1e-300);
+            worst = worst.max(rel);
+            assert!(
+                rel <= 1e-6,
+                "d {} / d {}: integrated {a:e}, differences {b:e}",
+                plan.conditions[i].name,
+                plan.unknowns[j].name
+            );
+        }
+    }
+    eprintln!("worst relative difference {worst:e}");
+}
