@@ -8,6 +8,7 @@
 //! trajectories.
 
 use costate_models::missions::{load, Mission};
+
 use costate_runtime::newton::System;
 use costate_runtime::shooting::PartialsMode;
 
@@ -41,36 +42,76 @@ const PHASE2: usize = 5;
 const PHASE3: usize = 6;
 const PHASE4: usize = 7;
 
+/// The paper's figures and ours: table I's t2 - t1, the regular unconstrained arc, and the
+/// rate-limit payload loss.
+struct Expect {
+    name: &'static str,
+    payload: f64,
+    /// Bounds on t3 - t2 (paper: 34 s sun-synchronous, 17 s interplanetary; ours differ
+    /// with the attitude jump at t2 of the unlimited twin: 18 deg and 49 deg here, because
+    /// the vehicle and start state are not the paper's, docs/launch.md).
+    regular: (f64, f64),
+    /// Upper bound on the rate-limit payload loss (paper: 20 kg and about 2 kg; ours:
+    /// about 1.7 kg and 17 kg, again with the attitude jumps).
+    loss: f64,
+}
+
+const MISSIONS: [Expect; 2] = [
+    Expect {
+        name: "sun-synchronous",
+        payload: 800.0,
+        regular: (10.0, 60.0),
+        loss: 40.0,
+    },
+    Expect {
+        name: "interplanetary",
+        payload: 227.0,
+        regular: (10.0, 60.0),
+        loss: 40.0,
+    },
+];
+
 #[test]
-fn sun_synchronous_converges_from_appendix_c_guesses_with_the_papers_arc_structure() {
-    let m = load("sun-synchronous").unwrap();
-    let sol = m.solve_full().unwrap();
-    let o = &sol.outcome;
-    assert!(o.converged, "{:?}", o.error);
-    assert!(o.residual_norm < 1e-10, "residual {}", o.residual_norm);
-    let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("figure {n}"));
-    let (t1, t2, t3, tf) = (fig("t1"), fig("t2"), fig("t3"), fig("tf"));
-    // Table I: t2 - t1 = 0.07 s (a regular planar arc well under a second).
-    assert!(t2 - t1 > 0.0 && t2 - t1 < 1.0, "t2 - t1 = {}", t2 - t1);
-    // A regular unconstrained arc of about ten seconds or more at the rate limit (paper:
-    // 34 s; ours is shorter because the attitude jump at t2 of the unlimited twin is
-    // 18 deg here: the vehicle and start state are not the paper's, docs/launch.md).
-    assert!(t3 - t2 > 10.0 && t3 - t2 < 60.0, "t3 - t2 = {}", t3 - t2);
-    assert!((fig("regular_arc_duration") - (t3 - t2)).abs() < 1e-12);
-    // The calibration: the shipped centaur_burnout_mass makes the rate-limited solution
-    // inject the payload setting (800 kg) at depletion, tf = t_dep = 706.54 s.
-    assert!((tf - setting(&m, "t_dep")).abs() < 1e-5, "tf = {tf}");
-    assert!((fig("payload") - 800.0).abs() < 1e-3);
-    assert!((fig("centaur_burnout_mass") - setting(&m, "centaur_burnout_mass")).abs() == 0.0);
-    // The unlimited twin carries more: the rate-limit payload loss is positive and small
-    // (paper: 20 kg of 820; ours is smaller with the shorter regular arc).
-    let loss = fig("payload_unlimited") - fig("payload");
-    assert!(loss > 0.0 && loss < 40.0, "loss {loss} kg");
+fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure() {
+    for e in &MISSIONS {
+        let m = load(e.name).unwrap();
+        let sol = m.solve_full().unwrap();
+        let o = &sol.outcome;
+        assert!(o.converged, "{}: {:?}", e.name, o.error);
+        // Directly, not by the declared continuation.
+        assert!(o.continuation.is_none(), "{}", e.name);
+        assert!(o.residual_norm < 1e-10, "{}: residual {}", e.name, o.residual_norm);
+        let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("{}: figure {n}", e.name));
+        let (t1, t2, t3, tf) = (fig("t1"), fig("t2"), fig("t3"), fig("tf"));
+        // Table I: t2 - t1 = 0.07 s and 0.42 s (a regular planar arc under a second).
+        assert!(t2 - t1 > 0.0 && t2 - t1 < 1.0, "{}: t2 - t1 = {}", e.name, t2 - t1);
+        assert!(
+            t3 - t2 > e.regular.0 && t3 - t2 < e.regular.1,
+            "{}: t3 - t2 = {}",
+            e.name,
+            t3 - t2
+        );
+        assert!((fig("regular_arc_duration") - (t3 - t2)).abs() < 1e-12);
+        // The calibration: the shipped centaur_burnout_mass makes the rate-limited
+        // solution inject the paper's payload at depletion, tf = t_dep (table I's tf).
+        assert!((tf - setting(&m, "t_dep")).abs() < 1e-5, "{}: tf = {tf}", e.name);
+        assert!((fig("payload") - e.payload).abs() < 1e-3);
+        assert_eq!(fig("centaur_burnout_mass"), setting(&m, "centaur_burnout_mass"));
+        // The unlimited twin carries more: the rate-limit payload loss is positive.
+        let loss = fig("payload_unlimited") - fig("payload");
+        assert!(loss > 0.0 && loss < e.loss, "{}: loss {loss} kg", e.name);
+    }
 }
 
 #[test]
-fn sun_synchronous_solution_satisfies_the_necessary_conditions() {
-    let m = load("sun-synchronous").unwrap();
+fn solutions_satisfy_the_necessary_conditions() {
+    for e in &MISSIONS {
+        necessary_conditions(e.name);
+    }
+}
+
+fn necessary_conditions(name: &str) {
+    let m = load(name).unwrap();
     let sol = m.solve_full().unwrap();
     assert!(sol.outcome.converged);
     let plan = m.mission.plan().unwrap();
@@ -111,8 +152,14 @@ fn sun_synchronous_solution_satisfies_the_necessary_conditions() {
 }
 
 #[test]
-fn sun_synchronous_integrated_partials_equal_central_differences() {
-    let m = load("sun-synchronous").unwrap();
+fn integrated_partials_equal_central_differences() {
+    for e in &MISSIONS {
+        partials(e.name);
+    }
+}
+
+fn partials(name: &str) {
+    let m = load(name).unwrap();
     let plan = m.mission.plan().unwrap();
     let k = plan.unknowns.len();
     assert_eq!(k, plan.conditions.len());
@@ -136,11 +183,11 @@ fn sun_synchronous_integrated_partials_equal_central_differences() {
             worst = worst.max(rel);
             assert!(
                 rel <= 1e-6,
-                "d {} / d {}: integrated {a:e}, differences {b:e}",
+                "{name}: d {} / d {}: integrated {a:e}, differences {b:e}",
                 plan.conditions[i].name,
                 plan.unknowns[j].name
             );
         }
     }
-    eprintln!("worst relative difference {worst:e}");
+    eprintln!("{name}: worst relative difference {worst:e}");
 }

@@ -50,18 +50,21 @@ it only defines the parametrization). lam0 replaces the paper's lambda = 1: the 
 H(tf) = 1 (C = -1) for the free final time, which fixes the same scale.
 Guesses: psi, psi_dot, beta, beta_dot are the unconstrained-attitude optimum (appendix C), i.e.
 the unlimited twin's solution ({origin}); lam_dot from the corrected (C9) with lambda = 1,
-t3 = t2 + acos(lambda-hat . f)_t2 / omega_m, t1 = t2 - (t3 - t2)/10, sigma_mag from (C11)."""
+t3 = t2 + acos(lambda-hat . f)_t2 / omega_m, t1 = t2 - (t3 - t2)/10, sigma_mag from (C11), with
+the sign that turns f toward lambda-hat (on the -n side). The interplanetary guesses are these
+formulas for omega_m = 4 deg/s: the direct solve at 1.6 deg/s does not converge from them, and
+the declared continuation in omega_max from 4 deg/s does (one step)."""
 
 SUN = dict(name="sun-synchronous", t0=156.00, t_seco=252.80, t_dep=706.54, t2=267.80, payload=800.0,
-           bo=936.3979909828258,
-           psi=1.434808934489741, psid=0.0002493693054055273, beta=-0.22739468339162203, betad=-0.000574314508646626,
-           lam0=36.92176292193938, lamdot_unl=-0.002526921291995261, theta0=0.3186541880956985, a_t2=0.008788285418532776, lam_t2=27.17492626608289,
-           origin="continuation of the unlimited twin in the inclination from 31.5 deg (the plane of the start state) to 99.9 deg, then a secant on the burnout mass")
+           bo=936.3979909828258, c9=True, w_guess=1.6,
+           psi=1.4348258045090025, psid=0.00024938888394937704, beta=-0.22738975255417646, betad=-0.0005743574821446059,
+           lam0=36.915753896419645, lamdot_unl=-0.0025271140271036652, theta0=0.31865785602063207, a_t2=0.00878926863244611, lam_t2=27.169727098245193,
+           origin="continuation of the unlimited twin in the inclination from 31.5 deg (the plane of the start state) to 99.9 deg, then the calibrated burnout mass")
 INT = dict(name="interplanetary", t0=155.27, t_seco=256.32, t_dep=710.06, t2=405.86, payload=227.0,
-           bo=900.0,
-           psi=0.11778811988107081, psid=0.00019945697413842982, beta=-0.3692880421229866, betad=-0.0003890812135991316,
-           lam0=10.279138884772603, lamdot_unl=-0.00040915671986258375, theta0=0.8371896948271261, a_t2=0.012769860974632107, lam_t2=10.113955277485568,
-           origin="continuation of the unlimited twin with the asymptote free, then the declination to -45 deg with the right ascension free (151.9 deg), then the right ascension to 187.6 deg, where the family folds")
+           bo=1272.2407546385818, c9=False, w_guess=4.0,
+           psi=0.12160436950376594, psid=0.00023315265743062996, beta=-0.37874052923407364, betad=-0.00038596112420481704,
+           lam0=9.841631938252998, lamdot_unl=-0.0005103117878249739, theta0=0.8630220865531009, a_t2=0.012330634996970265, lam_t2=9.489848797453153,
+           origin="continuation of the unlimited twin with the asymptote free (declination -26.9 deg, right ascension 186.2 deg), then the right ascension to 190.5 deg with the declination free, then the declination to -45 deg, then the calibrated burnout mass")
 R0 = [5679.788, 143.492, 3050.539]; V0 = [1.3720, 2.5696, -0.0569]
 NV = [-0.453375366847768, 0.3090169943749473, 0.8360378423989703]
 
@@ -87,8 +90,13 @@ def gen(M, limited, sun):
     w('')
     a0 = eval_a0(M)
     y = [0, 0, 1] if sun else s_target()
-    lamdot = c9(R0, V0, a0, M["psi"], M["psid"], M["beta"], M["betad"], y) if limited else M["lamdot_unl"]
-    t2 = M["t2"]; w_m = 1.6*pi/180
+    # (C9) corrected; for the interplanetary mission it gives +2.9e-4 1/s against the
+    # unconstrained optimum's -5.1e-4 (the planar arc lasts 250 s there, and (C9) assumes
+    # the (C7) vector constant from t0), and Newton does not converge from it: the
+    # unconstrained optimum's value is used, which appendix C also allows (C9 "supplies a
+    # reasonable first guess").
+    lamdot = c9(R0, V0, a0, M["psi"], M["psid"], M["beta"], M["betad"], y) if (limited and M["c9"]) else M["lamdot_unl"]
+    t2 = M["t2"]; w_m = M["w_guess"]*pi/180   # the rate the appendix-C t3 and sigma guesses are for
     t3g = t2 + M["theta0"]/w_m                       # appendix C, t3 guess
     t1g = t2 - (t3g - t2)/10                         # appendix C: t2 - t1 an order of magnitude below t3 - t2
     smg = -M["lam_t2"]*M["a_t2"]/w_m*(1 - cos(M["theta0"]))  # (C11), sign: f turns toward lambda-hat, which is on the -n side
@@ -219,6 +227,11 @@ def gen(M, limited, sun):
     else:
         arc("centaur-planar", "launch_singular_planar", A_C, '{ at = "t2" }', P)
         arc("singular-free", "launch_singular_free", A_C, evend)
+    if limited and M["w_guess"] != 1.6:
+        w('[continuation]')
+        w('setting = "omega_max"')
+        w(f'from = {M["w_guess"]*pi/180!r}')
+        w('')
     w('[objective]')
     w('minimize = "t"')
     w('')
