@@ -1031,6 +1031,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
             let (mut st, lt) = b.point_scope(i);
             let mut outs = Vec::new();
             for (name, e) in t.columns.iter() {
+                let e = spec.arc[i].table.get(name).unwrap_or(e);
                 match st.scalar_expr(src, e, &format!("table column {name}")) {
                     Ok(x) => outs.push(x),
                     Err(err) => {
@@ -1046,6 +1047,17 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 settings: b.settings.values(),
                 params: all_params[i].clone(),
             });
+        }
+        for (i, arc) in spec.arc.iter().enumerate() {
+            for (name, e) in arc.table.iter() {
+                if !columns.iter().any(|c| c == name) {
+                    b.fail(src.error(
+                        e,
+                        &format!("arc {} table", spec.arc[i].name.get_ref()),
+                        format!("`{}` is not a column of `[table]`", short(name)),
+                    ));
+                }
+            }
         }
         for u in &t.unwrap_degrees {
             if !columns.contains(u) {

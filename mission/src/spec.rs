@@ -143,6 +143,11 @@ pub struct ArcSpec {
     /// are carried over by name.
     #[serde(default)]
     pub junction: OrderedMap<Text>,
+    /// Table columns computed differently on this arc (a column of `[table]`
+    /// by name, with an expression in this arc's variables), e.g. a control
+    /// that is a state on some arcs and a function of the costates on others.
+    #[serde(default)]
+    pub table: OrderedMap<Text>,
 }
 
 /// How an arc ends.

@@ -149,6 +149,27 @@ fn necessary_conditions(name: &str) {
     assert!(norm(&sub(s4, e4)) < 1e-8 * norm(&s4), "{s4:?} -> {e4:?}");
     // ... and it is continuous at t3 (f x sigma = 0 there), i.e. equals the phase-3 (B5).
     assert!(norm(&sub(s4, e)) < 1e-8 * norm(&s4));
+    // The paper's "simplified" auxiliary end conditions hold at injection although the
+    // layer derived the full transversality conditions (multipliers nu) instead: the
+    // targets are invariant under the rotations (and, interplanetary, the Kepler flow)
+    // that (22)-(25) are the variations of.
+    let y = &a4.end.y;
+    let (r, v, mu, lambda) = (&y[0..3], &y[3..6], &y[6..9], &y[9..12]);
+    let scale = norm(lambda) * norm(v);
+    let h = cross(r, v);
+    if name == "sun-synchronous" {
+        assert!(e4[2].abs() < 1e-9 * scale, "(22): {}", e4[2]);
+        assert!(dot(&e4, &h).abs() / norm(&h) < 1e-9 * scale, "(23)");
+    } else {
+        let gm = setting(&m, "gm");
+        let r3 = norm(r).powi(3);
+        let g = [-gm * r[0] / r3, -gm * r[1] / r3, -gm * r[2] / r3];
+        let c24 = dot(lambda, &g) + dot(mu, v);
+        assert!(c24.abs() < 1e-9 * norm(lambda) * norm(&g), "(24): {c24}");
+        let (d, a) = (setting(&m, "decl_deg").to_radians(), setting(&m, "ra_deg").to_radians());
+        let s = [d.cos() * a.cos(), d.cos() * a.sin(), d.sin()];
+        assert!(dot(&e4, &s).abs() < 1e-9 * scale, "(25)");
+    }
 }
 
 #[test]

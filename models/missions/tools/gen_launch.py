@@ -77,6 +77,40 @@ A_C = f"F_cent/{m_c('t')}/1000"
 A_T0 = f"(F_sust/({m_atl('t0')} + m_fairing + m_panels)/1000)"
 
 RT, AT = "1e-12", "1e-13"
+NS = "[nx, ny, nz]"
+F_SP = f"unit(lambda - dot(lambda, {NS})*{NS})"   # (14)/(B10)
+F_SF = "unit(lambda)"                             # (12)
+def attitude(F):
+    rh = "unit(r)"; hh = "unit(cross(r, v))"; th = f"cross({hh}, {rh})"
+    return {"pitch_deg": f"atan2(dot({F}, {rh}), dot({F}, {th}))*180/pi_",
+            "yaw_deg": f"asin(dot({F}, {hh}))*180/pi_"}
+def turn_rate(kind):
+    if kind == "regular":
+        return "omega_max*180/pi_"
+    if kind == "sf":   # |d/dt unit(lambda)| with lambda' = -mu (3a)
+        return "norm(-mu + unit(lambda)*dot(unit(lambda), mu))/norm(lambda)*180/pi_"
+    pm = f"(mu - dot(mu, {NS})*{NS})"; pl = f"(lambda - dot(lambda, {NS})*{NS})"
+    return f"norm(-{pm} + {F_SP}*dot({F_SP}, {pm}))/norm({pl})*180/pi_"
+def iip():
+    E = "(cross(v, cross(r, v))/gm - unit(r))"
+    c = f"((dot(cross(r, v), cross(r, v))/gm/r_earth - 1)/norm({E}))"
+    nu = f"(2*pi_ - acos(max(-1, min(1, {c}))))"
+    P = f"(cos({nu})*unit({E}) + sin({nu})*cross(unit(cross(r, v)), unit({E})))"
+    return {"iip_lat_deg": f"asin({P}[2])*180/pi_", "iip_lon_deg": f"lon_site + atan2({P}[1], {P}[0])*180/pi_"}
+def columns(kind):
+    F = {"regular": "f", "sf": F_SF, "sp": F_SP}[kind]
+    c = {"t": "t"}
+    c.update(attitude(F))
+    c["turn_rate_deg_s"] = turn_rate(kind)
+    c["altitude_km"] = "norm(r) - r_earth"
+    c["gamma_deg"] = "asin(dot(r, v)/(norm(r)*norm(v)))*180/pi_"
+    c["speed_km_s"] = "norm(v)"
+    c.update(iip())
+    return c
+def inline(d):
+    return "{ " + ", ".join(f'{k} = "{v}"' for k, v in d.items()) + " }"
+OVERRIDE = ("pitch_deg", "yaw_deg", "turn_rate_deg_s")
+
 def gen(M, limited, sun):
     nm = M["name"] + ("" if limited else "-unlimited")
     o = []
@@ -96,6 +130,7 @@ def gen(M, limited, sun):
     # unconstrained optimum's value is used, which appendix C also allows (C9 "supplies a
     # reasonable first guess").
     lamdot = c9(R0, V0, a0, M["psi"], M["psid"], M["beta"], M["betad"], y) if (limited and M["c9"]) else M["lamdot_unl"]
+    lamdoc = "from the corrected (C9)" if (limited and M["c9"]) else "the unconstrained optimum's value (docs/launch.md)"
     t2 = M["t2"]; w_m = M["w_guess"]*pi/180   # the rate the appendix-C t3 and sigma guesses are for
     t3g = t2 + M["theta0"]/w_m                       # appendix C, t3 guess
     t1g = t2 - (t3g - t2)/10                         # appendix C: t2 - t1 an order of magnitude below t3 - t2
@@ -105,7 +140,7 @@ def gen(M, limited, sun):
     w(f'  {{ name = "psi_dot", guess = {M["psid"]}, scale = 0.001, doc = "rate of psi at t0 (C3), rad/s" }},')
     w(f'  {{ name = "beta", guess = {M["beta"]}, scale = 0.3, doc = "yaw of lambda-hat at t0 (C2), rad" }},')
     w(f'  {{ name = "beta_dot", guess = {M["betad"]}, scale = 0.001, doc = "rate of beta at t0 (C3), rad/s" }},')
-    w(f'  {{ name = "lam_dot", guess = {lamdot:.10g}, scale = 0.001, doc = "lambda-dot/lambda at t0, guess from the corrected (C9)" }},')
+    w(f'  {{ name = "lam_dot", guess = {lamdot:.10g}, scale = 0.001, doc = "lambda-dot/lambda at t0, guess {lamdoc}" }},')
     w(f'  {{ name = "lam0", guess = {M["lam0"]}, scale = 10.0, min = 0, doc = "|lambda(t0)|; fixed by H(tf) = 1 (the paper fixes it to 1 and drops C = -1)" }},')
     if limited:
         w(f'  {{ name = "t1", guess = {t1g:.10g}, scale = 1.0, doc = "start of the regular planar arc, s" }},')
@@ -184,6 +219,7 @@ def gen(M, limited, sun):
         ("omega_max", 1.6*pi/180, "rad/s", "1.6 deg/s attitude-rate limit [V]"),
         ("r0x", R0[0], "km", "r(t0), sheet 4.3 [E]"), ("r0y", R0[1], "km", "r(t0) [E]"), ("r0z", R0[2], "km", "r(t0) [E]"),
         ("v0x", V0[0], "km/s", "v(t0), sheet 4.3 [E]"), ("v0y", V0[1], "km/s", "v(t0) [E]"), ("v0z", V0[2], "km/s", "v(t0) [E]"),
+        ("lon_site", -80.542194, "deg", "LC-36 longitude (east), for the IIP trace [V] (sheet 4.1)"),
         ("nx", NV[0], "", "n = unit(r_site x h_108) at lift-off, LC-36 28.4705556 N [V] (sheet 4.1, 4.3)"),
         ("ny", NV[1], "", "n"), ("nz", NV[2], "", "n"),
     ]
@@ -207,6 +243,10 @@ def gen(M, limited, sun):
         w(f'end = {end}')
         if junction:
             w(f'junction = {junction}')
+        kind = {"launch_singular_planar": "sp", "launch_singular_free": "sf"}.get(model)
+        if kind:
+            c = columns(kind)
+            w('table = ' + inline({k: c[k] for k in OVERRIDE}))
         w('')
     P = ', n = "[nx, ny, nz]"'
     arc("sustainer-1", "launch_singular_planar", A_S1, '{ at = "t_panels" }', P)
@@ -232,6 +272,24 @@ def gen(M, limited, sun):
         w('setting = "omega_max"')
         w(f'from = {M["w_guess"]*pi/180!r}')
         w('')
+    w('[table]')
+    w('columns = ' + inline(columns("regular")))
+    w('unwrap_degrees = ["pitch_deg", "iip_lon_deg"]')
+    w('per_step = 4')
+    w('')
+    for title, yl, ser, x in (("thrust attitude: pitch psi and yaw beta (C1)-(C2) of f", "deg", {"pitch_deg": "pitch", "yaw_deg": "yaw"}, None),
+                              ("total turning rate |f'|", "deg/s", {"turn_rate_deg_s": "rate"}, None),
+                              ("altitude", "km", {"altitude_km": "h"}, None),
+                              ("inertial flight-path angle", "deg", {"gamma_deg": "gamma"}, None),
+                              ("inertial velocity", "km/s", {"speed_km_s": "v"}, None),
+                              ("instantaneous impact point, spherical non-rotating Earth, no drag", "latitude (deg)", {"iip_lat_deg": "IIP"}, "iip_lon_deg")):
+        w('[[plot]]')
+        w(f'title = "{title}"')
+        w(f'y_label = "{yl}"')
+        w('series = ' + "{ " + ", ".join(f'{k} = "{v}"' for k, v in ser.items()) + " }")
+        if x:
+            w(f'x = "{x}"')
+    w('')
     w('[objective]')
     w('minimize = "t"')
     w('')
@@ -249,7 +307,7 @@ def gen(M, limited, sun):
     return txt
 
 def eval_a0(M):
-    mc = 1800 + M["payload"] + 30.648*(M["t_dep"] - (M["t_seco"] + 10))
+    mc = M["bo"] + M["payload"] + 30.648*(M["t_dep"] - (M["t_seco"] + 10))
     m = mc + 3720 + 124.5*(M["t_seco"] - M["t0"]) + 950 + 540
     return 376500.0/m/1000
 

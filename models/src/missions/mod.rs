@@ -260,22 +260,34 @@ impl Mission {
         output::write_atomic(&csv, table.to_csv().as_bytes())?;
         let mut written = vec![csv];
         let spec = &self.mission.spec;
-        if !spec.plot.is_empty() {
-            let panels: Vec<plot::Panel<'_>> = spec
-                .plot
-                .iter()
-                .map(|p| plot::Panel {
-                    title: &p.title,
-                    y_label: &p.y_label,
-                    series: p.series.iter().map(|(c, l)| (c, l.as_str())).collect(),
-                })
-                .collect();
-            let x = spec.plot[0]
-                .x
-                .clone()
-                .unwrap_or_else(|| table.columns[0].clone());
-            let svg = dir.join(format!("{stem}.svg"));
-            output::write_atomic_with(&svg, |tmp| plot::write_svg(table, &x, &panels, tmp))?;
+        // Panels are grouped by their x column (the first panel's, or the
+        // table's first column, when a panel names none): the first group is
+        // `{stem}.svg`, every other one `{stem}-{x}.svg`.
+        let default_x = spec
+            .plot
+            .first()
+            .and_then(|p| p.x.clone())
+            .unwrap_or_else(|| table.columns[0].clone());
+        let mut groups: Vec<(String, Vec<plot::Panel<'_>>)> = Vec::new();
+        for p in &spec.plot {
+            let x = p.x.clone().unwrap_or_else(|| default_x.clone());
+            let panel = plot::Panel {
+                title: &p.title,
+                y_label: &p.y_label,
+                series: p.series.iter().map(|(c, l)| (c, l.as_str())).collect(),
+            };
+            match groups.iter_mut().find(|(g, _)| *g == x) {
+                Some((_, v)) => v.push(panel),
+                None => groups.push((x, vec![panel])),
+            }
+        }
+        for (i, (x, panels)) in groups.iter().enumerate() {
+            let svg = if i == 0 {
+                dir.join(format!("{stem}.svg"))
+            } else {
+                dir.join(format!("{stem}-{x}.svg"))
+            };
+            output::write_atomic_with(&svg, |tmp| plot::write_svg(table, x, panels, tmp))?;
             written.push(svg);
         }
         Ok(written)

@@ -1,0 +1,81 @@
+//! TN D-5117's sample missions: one Newton solve with integrated partials
+//! (TN D-5117 appendix B, the variational equations carried through every
+//! junction) against the same Newton iteration with central finite-difference
+//! partials of whole trajectories, from the same appendix-C guesses (the
+//! mission files' declared guesses). TN D-5117 reports that finite-difference
+//! partials made its 8x8 iteration "very difficult" to converge.
+//!
+//! `cargo bench -p costate-models --bench launch`
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use costate_models::missions;
+use costate_runtime::shooting::PartialsMode;
+
+/// Best per-call wall time of `f` over batches (the machine is shared:
+/// interference only adds time).
+fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> Duration {
+    let start = Instant::now();
+    black_box(f());
+    let once = start.elapsed().max(Duration::from_nanos(50));
+    let reps = (Duration::from_millis(50).as_nanos() / once.as_nanos()).max(1) as u32;
+    let mut samples = Vec::new();
+    let begin = Instant::now();
+    while samples.len() < 3 || (begin.elapsed() < budget && samples.len() < 50) {
+        let t = Instant::now();
+        for _ in 0..reps {
+            black_box(f());
+        }
+        samples.push(t.elapsed() / reps);
+    }
+    samples.sort();
+    samples[0]
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}
+
+fn main() {
+    println!("TN D-5117 missions: Newton with integrated partials vs central differences, same guesses\n");
+    println!("| mission | partials | converged | iterations | residual norm | time (ms) | time / integrated |");
+    println!("|---|---|---|---|---|---|---|");
+    for name in ["sun-synchronous", "interplanetary"] {
+        let base = missions::load(name).expect("shipped mission");
+        let mut rows = Vec::new();
+        let modes: [(&str, PartialsMode); 4] = [
+            ("integrated", PartialsMode::Integrated),
+            ("differences 1e-4", PartialsMode::CentralDifference { relative_step: 1e-4 }),
+            ("differences 1e-6", PartialsMode::CentralDifference { relative_step: 1e-6 }),
+            ("differences 1e-8", PartialsMode::CentralDifference { relative_step: 1e-8 }),
+        ];
+        let mut t_int = f64::NAN;
+        for (label, mode) in modes {
+            let mut m = base.clone();
+            m.set_partials(mode);
+            // One solve of the layer (no payload_unlimited twin calibration).
+            let solve = || m.mission.solve(&m.options).expect("builds");
+            let s = solve();
+            let o = &s.outcome;
+            let t = ms(time(Duration::from_secs(2), solve));
+            if label == "integrated" {
+                t_int = t;
+            }
+            rows.push(format!(
+                "| {name} | {label} | {} | {} | {:.1e} | {t:.1} | {:.2} |",
+                o.converged,
+                o.iterations,
+                o.residual_norm,
+                t / t_int
+            ));
+        }
+        for r in rows {
+            println!("{r}");
+        }
+        // The whole `costate solve NAME` (adds the twin's payload_unlimited secant).
+        let m = base.clone();
+        let t = ms(time(Duration::from_secs(2), || m.solve_full().expect("builds")));
+        println!("| {name} | integrated, with the unlimited twin | | | | {t:.1} | {:.2} |", t / t_int);
+    }
+}
