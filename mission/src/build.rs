@@ -1048,12 +1048,12 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 params: all_params[i].clone(),
             });
         }
-        for (i, arc) in spec.arc.iter().enumerate() {
+        for arc in &spec.arc {
             for (name, e) in arc.table.iter() {
                 if !columns.iter().any(|c| c == name) {
                     b.fail(src.error(
                         e,
-                        &format!("arc {} table", spec.arc[i].name.get_ref()),
+                        &format!("arc {} table", arc.name.get_ref()),
                         format!("`{}` is not a column of `[table]`", short(name)),
                     ));
                 }

@@ -46,9 +46,24 @@ fn main() {
         let mut rows = Vec::new();
         let modes: [(&str, PartialsMode); 4] = [
             ("integrated", PartialsMode::Integrated),
-            ("differences 1e-4", PartialsMode::CentralDifference { relative_step: 1e-4 }),
-            ("differences 1e-6", PartialsMode::CentralDifference { relative_step: 1e-6 }),
-            ("differences 1e-8", PartialsMode::CentralDifference { relative_step: 1e-8 }),
+            (
+                "differences 1e-4",
+                PartialsMode::CentralDifference {
+                    relative_step: 1e-4,
+                },
+            ),
+            (
+                "differences 1e-6",
+                PartialsMode::CentralDifference {
+                    relative_step: 1e-6,
+                },
+            ),
+            (
+                "differences 1e-8",
+                PartialsMode::CentralDifference {
+                    relative_step: 1e-8,
+                },
+            ),
         ];
         let mut t_int = f64::NAN;
         for (label, mode) in modes {
@@ -75,7 +90,12 @@ fn main() {
         }
         // The whole `costate solve NAME` (adds the twin's payload_unlimited secant).
         let m = base.clone();
-        let t = ms(time(Duration::from_secs(2), || m.solve_full().expect("builds")));
-        println!("| {name} | integrated, with the unlimited twin | | | | {t:.1} | {:.2} |", t / t_int);
+        let t = ms(time(Duration::from_secs(2), || {
+            m.solve_full().expect("builds")
+        }));
+        println!(
+            "| {name} | integrated, with the unlimited twin | | | | {t:.1} | {:.2} |",
+            t / t_int
+        );
     }
 }

@@ -33,7 +33,11 @@ fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 fn setting(m: &Mission, name: &str) -> f64 {
-    m.parameters().into_iter().find(|p| p.name == name).unwrap().value
+    m.parameters()
+        .into_iter()
+        .find(|p| p.name == name)
+        .unwrap()
+        .value
 }
 
 // Arcs of the rate-limited files: sustainer-1..3, coast, centaur-planar (phase 1 after
@@ -80,11 +84,24 @@ fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure(
         assert!(o.converged, "{}: {:?}", e.name, o.error);
         // Directly, not by the declared continuation.
         assert!(o.continuation.is_none(), "{}", e.name);
-        assert!(o.residual_norm < 1e-10, "{}: residual {}", e.name, o.residual_norm);
-        let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("{}: figure {n}", e.name));
+        assert!(
+            o.residual_norm < 1e-10,
+            "{}: residual {}",
+            e.name,
+            o.residual_norm
+        );
+        let fig = |n: &str| {
+            o.figure(n)
+                .unwrap_or_else(|| panic!("{}: figure {n}", e.name))
+        };
         let (t1, t2, t3, tf) = (fig("t1"), fig("t2"), fig("t3"), fig("tf"));
         // Table I: t2 - t1 = 0.07 s and 0.42 s (a regular planar arc under a second).
-        assert!(t2 - t1 > 0.0 && t2 - t1 < 1.0, "{}: t2 - t1 = {}", e.name, t2 - t1);
+        assert!(
+            t2 - t1 > 0.0 && t2 - t1 < 1.0,
+            "{}: t2 - t1 = {}",
+            e.name,
+            t2 - t1
+        );
         assert!(
             t3 - t2 > e.regular.0 && t3 - t2 < e.regular.1,
             "{}: t3 - t2 = {}",
@@ -94,9 +111,16 @@ fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure(
         assert!((fig("regular_arc_duration") - (t3 - t2)).abs() < 1e-12);
         // The calibration: the shipped centaur_burnout_mass makes the rate-limited
         // solution inject the paper's payload at depletion, tf = t_dep (table I's tf).
-        assert!((tf - setting(&m, "t_dep")).abs() < 1e-5, "{}: tf = {tf}", e.name);
+        assert!(
+            (tf - setting(&m, "t_dep")).abs() < 1e-5,
+            "{}: tf = {tf}",
+            e.name
+        );
         assert!((fig("payload") - e.payload).abs() < 1e-3);
-        assert_eq!(fig("centaur_burnout_mass"), setting(&m, "centaur_burnout_mass"));
+        assert_eq!(
+            fig("centaur_burnout_mass"),
+            setting(&m, "centaur_burnout_mass")
+        );
         // The unlimited twin carries more: the rate-limit payload loss is positive.
         let loss = fig("payload_unlimited") - fig("payload");
         assert!(loss > 0.0 && loss < e.loss, "{}: loss {loss} kg", e.name);
@@ -141,7 +165,11 @@ fn necessary_conditions(name: &str) {
     let lam = norm(&y3[12..15]);
     assert!(norm(&cross(&y3[6..9], &y3[15..18])) / lam < 1e-9);
     let cos = dot(&y3[6..9], &y3[12..15]) / lam;
-    assert!(cos.min(1.0).acos() < 1e-4, "angle(f, lambda) at t3 = {}", cos.acos());
+    assert!(
+        cos.min(1.0).acos() < 1e-4,
+        "angle(f, lambda) at t3 = {}",
+        cos.acos()
+    );
     // Phase 4 (12 variables: r, v, mu, lambda): lambda x v + mu x r is constant.
     let l = |y: &[f64]| add(cross(&y[9..12], &y[3..6]), cross(&y[6..9], &y[0..3]));
     let a4 = &traj.arcs[PHASE4];
@@ -166,7 +194,10 @@ fn necessary_conditions(name: &str) {
         let g = [-gm * r[0] / r3, -gm * r[1] / r3, -gm * r[2] / r3];
         let c24 = dot(lambda, &g) + dot(mu, v);
         assert!(c24.abs() < 1e-9 * norm(lambda) * norm(&g), "(24): {c24}");
-        let (d, a) = (setting(&m, "decl_deg").to_radians(), setting(&m, "ra_deg").to_radians());
+        let (d, a) = (
+            setting(&m, "decl_deg").to_radians(),
+            setting(&m, "ra_deg").to_radians(),
+        );
         let s = [d.cos() * a.cos(), d.cos() * a.sin(), d.sin()];
         assert!(dot(&e4, &s).abs() < 1e-9 * scale, "(25)");
     }
@@ -211,4 +242,54 @@ fn partials(name: &str) {
         }
     }
     eprintln!("{name}: worst relative difference {worst:e}");
+}
+
+#[test]
+fn turning_rate_reaches_the_limit_only_on_the_regular_arcs() {
+    for e in &MISSIONS {
+        let m = load(e.name).unwrap();
+        let (o, table) = m.solve().unwrap();
+        let table = table.expect("the files declare a table");
+        let t = table.column("t").unwrap();
+        let rate = table.column("turn_rate_deg_s").unwrap();
+        let (t2, t3) = (o.figure("t2").unwrap(), o.figure("t3").unwrap());
+        let mut regular = 0;
+        for (t, w) in t.iter().zip(&rate) {
+            // The singular arcs' commanded rate (from (B10) and (12)) stays below
+            // 1.6 deg/s: the arc structure of table I needs no other regular arc.
+            assert!(*w <= 1.6 + 1e-9, "{}: {w} deg/s at t = {t}", e.name);
+            if *t > t2 + 1e-6 && *t < t3 - 1e-6 {
+                assert!((w - 1.6).abs() < 1e-9, "{}: {w} deg/s at t = {t}", e.name);
+                regular += 1;
+            }
+        }
+        assert!(
+            regular > 10,
+            "{}: {regular} points on the regular arc",
+            e.name
+        );
+        // Pitch and yaw are continuous across t1 and t2 (f is continuous there).
+        let yaw = table.column("yaw_deg").unwrap();
+        for w in yaw.windows(2) {
+            assert!((w[1] - w[0]).abs() < 5.0, "{}: yaw jumps {w:?}", e.name);
+        }
+    }
+}
+
+#[test]
+fn an_arc_table_column_must_be_a_column_of_the_table() {
+    let text = costate_models::missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "sun-synchronous")
+        .unwrap()
+        .1
+        .replacen("table = { pitch_deg", "table = { pitch_degrees", 1);
+    let err = Mission::from_toml("bad.toml", &text)
+        .err()
+        .expect("refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("`pitch_degrees` is not a column of `[table]`"),
+        "{msg}"
+    );
 }

@@ -172,7 +172,10 @@ impl Mission {
     /// a twin ([`TWINS`]) also gets the figure `payload_unlimited` (NaN, with
     /// the reason in the report, when the twin does not converge).
     pub fn solve_full(&self) -> Result<Solution, String> {
-        let mut sol = self.mission.solve(&self.options).map_err(|e| e.to_string())?;
+        let mut sol = self
+            .mission
+            .solve(&self.options)
+            .map_err(|e| e.to_string())?;
         if let Some((_, twin)) = TWINS.iter().find(|(m, _)| *m == self.name()) {
             if sol.outcome.converged {
                 let p = match self.twin_payload(twin, &sol.outcome) {
@@ -203,13 +206,18 @@ impl Mission {
     fn twin_payload(&self, twin: &str, main: &Outcome) -> Result<f64, String> {
         let mut t = load(twin)?;
         t.options = self.options.clone();
-        let is_unknown = |m: &Mission, n: &str| m.mission.spec.unknown.iter().any(|u| u.name.get_ref() == n);
+        let is_unknown =
+            |m: &Mission, n: &str| m.mission.spec.unknown.iter().any(|u| u.name.get_ref() == n);
         let mine = self.parameters();
         let sets: Vec<(String, f64)> = t
             .parameters()
             .iter()
             .filter(|p| !is_unknown(&t, &p.name) && !is_unknown(self, &p.name))
-            .filter_map(|p| mine.iter().find(|q| q.name == p.name).map(|q| (q.name.clone(), q.value)))
+            .filter_map(|p| {
+                mine.iter()
+                    .find(|q| q.name == p.name)
+                    .map(|q| (q.name.clone(), q.value))
+            })
             .collect();
         t.set_all(&sets)?;
         t.warm_start(&main.unknowns)?;
@@ -243,7 +251,9 @@ impl Mission {
             let p2 = p1 - f1 * (p1 - p0) / (f1 - f0);
             (p0, f0, p1) = (p1, f1, p2);
         }
-        Err(format!("the twin `{twin}`: no payload with tf = t_dep in 20 secant steps"))
+        Err(format!(
+            "the twin `{twin}`: no payload with tf = t_dep in 20 secant steps"
+        ))
     }
 
     /// Writes the trajectory table as CSV and the declared plot as SVG into
