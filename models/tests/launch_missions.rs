@@ -211,7 +211,11 @@ fn integrated_partials_equal_central_differences() {
 }
 
 fn partials(name: &str) {
-    let m = load(name).unwrap();
+    let mut m = load(name).unwrap();
+    // Central differences of whole trajectories need accurate trajectories (the
+    // shipped rtol = 1e-10 would put 1e-5 of noise into a 1e-5 step).
+    m.set_all(&[("rtol".into(), 1e-12), ("atol".into(), 1e-13)])
+        .unwrap();
     let plan = m.mission.plan().unwrap();
     let k = plan.unknowns.len();
     assert_eq!(k, plan.conditions.len());
