@@ -297,3 +297,57 @@ fn an_arc_table_column_must_be_a_column_of_the_table() {
         "{msg}"
     );
 }
+
+#[test]
+fn costate_solve_prints_the_contract_object_and_writes_the_plots() {
+    let dir = std::env::temp_dir().join(format!("costate-launch-{}", std::process::id()));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_costate"))
+        .args(["solve", "sun-synchronous", "--json", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "mission",
+        "converged",
+        "iterations",
+        "residual_norm",
+        "unknowns",
+        "figures",
+    ] {
+        assert!(j.get(key).is_some(), "no {key}");
+    }
+    assert_eq!(j["mission"], "sun-synchronous");
+    assert_eq!(j["converged"], true);
+    for f in [
+        "t1",
+        "t2",
+        "t3",
+        "tf",
+        "payload",
+        "payload_unlimited",
+        "centaur_burnout_mass",
+        "regular_arc_duration",
+    ] {
+        assert!(j["figures"][f].is_f64(), "figure {f}: {}", j["figures"]);
+    }
+    // Table I's t2 is an input of the mission (the release of the planar constraint).
+    assert_eq!(j["figures"]["t2"], 267.8);
+    for file in [
+        "trajectory.csv",
+        "trajectory.svg",
+        "trajectory-iip_lon_deg.svg",
+    ] {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        assert!(text.len() > 1000, "{file}");
+    }
+    let svg = std::fs::read_to_string(dir.join("trajectory.svg")).unwrap();
+    assert!(svg.contains("pitch") && svg.contains("inertial flight-path angle"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
