@@ -132,6 +132,9 @@ impl Mission {
     /// to start) by continuation; or along the explicit continuation of
     /// `opts`. Figures and the table are those of the last point reached.
     pub fn solve(&self, opts: &SolveOptions) -> Result<Solution, Errors> {
+        // The plan of a direct solve is reused for the figures (building it
+        // compiles every expression: a fifth of a TN D-5117 solve).
+        let mut direct_plan = None;
         let (mut outcome, z, mission) = match &opts.continuation {
             Some((name, from, to)) => self.continue_along(name, *from, *to, opts)?,
             None => {
@@ -164,11 +167,17 @@ impl Mission {
                         }
                         (o2, z2, m2)
                     }
-                    _ => (o, z, self.clone()),
+                    _ => {
+                        direct_plan = Some(plan);
+                        (o, z, self.clone())
+                    }
                 }
             }
         };
-        let plan = mission.plan()?;
+        let plan = match direct_plan {
+            Some(p) => p,
+            None => mission.plan()?,
+        };
         let table = mission.figures(&plan, &z, &mut outcome, opts.table);
         Ok(Solution { outcome, table, z })
     }

@@ -88,6 +88,25 @@ fn main() {
         for r in rows {
             println!("{r}");
         }
+        // Where the time of one solve goes: building the plan (parse, derive the
+        // conditions, compile the tapes; `Mission::solve` builds it twice, for the
+        // iteration and for the figures), and the solve without the trajectory table.
+        let t_plan = ms(time(Duration::from_secs(1), || {
+            base.mission.plan().expect("builds")
+        }));
+        let mut no_table = base.clone();
+        no_table.options.table = false;
+        let t_nt = ms(time(Duration::from_secs(2), || {
+            no_table.mission.solve(&no_table.options).expect("builds")
+        }));
+        println!(
+            "| {name} | of which: one plan build | | | | {t_plan:.1} | {:.2} |",
+            t_plan / t_int
+        );
+        println!(
+            "| {name} | integrated, without the table | | | | {t_nt:.1} | {:.2} |",
+            t_nt / t_int
+        );
         // The whole `costate solve NAME` (adds the twin's payload_unlimited secant).
         let m = base.clone();
         let t = ms(time(Duration::from_secs(2), || {

@@ -165,8 +165,15 @@ def gen(M, limited, sun):
         e = "(cross(v, cross(r, v))/gm - unit(r))"
         s = f"(-{e}/dot({e}, {e}) + sqrt(dot({e}, {e}) - 1)/dot({e}, {e})*cross(cross(r, v), {e})/norm(cross(r, v)))"
         w(f'  {{ name = "perigee", expr = "dot(cross(r, v), cross(r, v))/(gm*(1 + norm({e}))) = r_earth + perigee_alt_km", scale = 100.0 }},')
-        w(f'  {{ name = "declination", expr = "{s}[2] = sin(decl_deg*pi_/180)" }},')
-        w(f'  {{ name = "right_ascension", expr = "-{s}[0]*sin(ra_deg*pi_/180) + {s}[1]*cos(ra_deg*pi_/180) = 0" }},')
+        # The asymptote s = s_t (declination and right ascension) as two short conditions:
+        # s_t lies in the orbit plane, s_t . h-hat = 0, at the asymptote's true anomaly,
+        # cos(nu_inf) = -1/e, i.e. s_t . e_vec = -1 (e_vec the eccentricity vector). With the
+        # energy and the perigee fixed they give the outgoing asymptote s = s_t, or the
+        # incoming one (s_t . (h x e) < 0); the solution is the outgoing one (the figures
+        # asymptote_declination and asymptote_right_ascension print it).
+        st = "[cos(decl_deg*pi_/180)*cos(ra_deg*pi_/180), cos(decl_deg*pi_/180)*sin(ra_deg*pi_/180), sin(decl_deg*pi_/180)]"
+        w(f'  {{ name = "asymptote_in_plane", expr = "dot({st}, unit(cross(r, v))) = 0" }},')
+        w(f'  {{ name = "asymptote_anomaly", expr = "dot({st}, {e}) = -1" }},')
     if limited:
         w('  { name = "turn_n", at = "regular-free", expr = "dot(cross(f, sigma), [nx, ny, nz])/norm(lambda) = 0" },')
         w('  { name = "turn_m", at = "regular-free", expr = "dot(cross(f, sigma), cross(f, [nx, ny, nz]))/norm(lambda) = 0" },')
