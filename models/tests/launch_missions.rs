@@ -121,6 +121,12 @@ fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure(
             fig("centaur_burnout_mass"),
             setting(&m, "centaur_burnout_mass")
         );
+        if e.name == "interplanetary" {
+            // The targets s_t . h-hat = 0, s_t . e = -1 admit the incoming asymptote too;
+            // the solution's outgoing asymptote is the declared one.
+            assert!((fig("asymptote_declination") + 45.0).abs() < 1e-6);
+            assert!((fig("asymptote_right_ascension") - (190.5 - 360.0)).abs() < 1e-6);
+        }
         // The unlimited twin carries more: the rate-limit payload loss is positive.
         let loss = fig("payload_unlimited") - fig("payload");
         assert!(loss > 0.0 && loss < e.loss, "{}: loss {loss} kg", e.name);
