@@ -104,7 +104,9 @@ def turn_rate(kind):
 def iip():
     E = "(cross(v, cross(r, v))/gm - unit(r))"
     c = f"((dot(cross(r, v), cross(r, v))/gm/r_earth - 1)/norm({E}))"
-    nu = f"(2*pi_ - acos(max(-1, min(1, {c}))))"
+    # No impact once the conic no longer meets the Earth: acos of more than 1 is NaN there,
+    # and the plot leaves the points out.
+    nu = f"(2*pi_ - acos({c}))"
     P = f"(cos({nu})*unit({E}) + sin({nu})*cross(unit(cross(r, v)), unit({E})))"
     return {"iip_lat_deg": f"asin({P}[2])*180/pi_", "iip_lon_deg": f"lon_site + atan2({P}[1], {P}[0])*180/pi_"}
 def columns(kind):

@@ -59,7 +59,11 @@ pub fn write_svg(table: &Table, x: &str, panels: &[Panel<'_>], path: &Path) -> R
             let color = COLORS[i % COLORS.len()];
             chart
                 .draw_series(LineSeries::new(
-                    xs.iter().copied().zip(ys.iter().copied()),
+                    // Points where a column is undefined (NaN) are left out.
+                    xs.iter()
+                        .copied()
+                        .zip(ys.iter().copied())
+                        .filter(|(x, y)| x.is_finite() && y.is_finite()),
                     color.stroke_width(2),
                 ))
                 .map_err(|e| err(&e))?
