@@ -357,6 +357,22 @@ impl<'m> Builder<'m> {
                 ));
             }
         }
+        // The inputs' time derivatives (the explicit t-dependence of H at a
+        // free final time), differentiated on the same graph.
+        let t_slot = self.settings.values().len();
+        let rate_outs: Vec<ExprId> = input_outs
+            .iter()
+            .map(|&e| input_scope.derivative(e, t_slot))
+            .collect();
+        let input_rates = (!input_outs.is_empty()).then(|| {
+            let f = InputFn::new(
+                input_scope.tape(&rate_outs),
+                input_slots.clone(),
+                &self.settings.values(),
+            );
+            let c: InputClosure = Arc::new(move |t: f64, p: &mut [f64]| f.write(t, p));
+            c
+        });
         let inputs = (!input_outs.is_empty()).then(|| {
             let f = InputFn::new(
                 input_scope.tape(&input_outs),
@@ -370,6 +386,7 @@ impl<'m> Builder<'m> {
             values,
             unknowns,
             inputs,
+            input_rates,
         }
     }
 
@@ -1077,6 +1094,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
             let (mut st, lt) = b.point_scope(i);
             let mut outs = Vec::new();
             for (name, e) in t.columns.iter() {
+                let e = spec.arc[i].table.get(name).unwrap_or(e);
                 match st.scalar_expr(src, e, &format!("table column {name}")) {
                     Ok(x) => outs.push(x),
                     Err(err) => {
@@ -1092,6 +1110,17 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 settings: b.settings.values(),
                 params: params_i.clone(),
             });
+        }
+        for arc in &spec.arc {
+            for (name, e) in arc.table.iter() {
+                if !columns.iter().any(|c| c == name) {
+                    b.fail(src.error(
+                        e,
+                        &format!("arc {} table", arc.name.get_ref()),
+                        format!("`{}` is not a column of `[table]`", short(name)),
+                    ));
+                }
+            }
         }
         for u in &t.unwrap_degrees {
             if !columns.contains(u) {
