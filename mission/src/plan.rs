@@ -136,7 +136,13 @@ impl Plan {
                 init.tape.eval(&inp, &mut out);
                 y.copy_from_slice(&out[..init.dim]);
                 if let Some(d) = d {
-                    d.copy_from_slice(&out[init.dim..init.dim + init.dim * k]);
+                    // `d` has the problem's sensitivity columns (the leading
+                    // unknowns); the tape has every unknown's.
+                    let kc = d.len() / init.dim.max(1);
+                    for (i, row) in d.chunks_exact_mut(kc.max(1)).enumerate().take(init.dim) {
+                        let from = init.dim + i * k;
+                        row.copy_from_slice(&out[from..from + row.len()]);
+                    }
                 }
             });
         let arcs: Vec<shooting::Arc<'_>> = self
@@ -187,6 +193,8 @@ impl Plan {
             n_unknowns: k,
             options: self.options.clone(),
             control_sensitivities: false,
+            // The multipliers enter only the conditions.
+            sensitivity_columns: Some(self.n_declared),
         };
         let conditions = self
             .conditions

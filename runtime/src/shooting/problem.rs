@@ -23,6 +23,12 @@ pub struct Problem<'a> {
     pub options: Options,
     /// Whether the sensitivities take part in the step-size control.
     pub control_sensitivities: bool,
+    /// How many leading unknowns move the trajectory (`None`: all). The
+    /// others (multipliers that enter only the conditions) get no
+    /// sensitivity columns: theirs would be zero, and integrating them costs
+    /// as much as any other column. Arc ends, parameter unknowns, junction
+    /// `J_z` columns and `dy0/dz` then use only the leading ones.
+    pub sensitivity_columns: Option<usize>,
 }
 
 impl<'a> Problem<'a> {
@@ -42,6 +48,7 @@ impl<'a> Problem<'a> {
             n_unknowns,
             options,
             control_sensitivities: false,
+            sensitivity_columns: None,
         }
     }
 
@@ -60,7 +67,7 @@ impl<'a> Problem<'a> {
         observer: &mut dyn ArcObserver,
     ) -> Result<Trajectory, ShootingError> {
         self.check(z)?;
-        let k = if sensitivities { self.n_unknowns } else { 0 };
+        let k = if sensitivities { self.columns() } else { 0 };
         let n0 = self.arcs[0].model.dim();
         let mut y = vec![0.0; n0];
         let mut dy_total = vec![0.0; n0 * k];
@@ -181,6 +188,12 @@ impl<'a> Problem<'a> {
         })
     }
 
+    /// Number of sensitivity columns a shot with sensitivities integrates.
+    pub fn columns(&self) -> usize {
+        self.sensitivity_columns
+            .map_or(self.n_unknowns, |c| c.min(self.n_unknowns))
+    }
+
     fn check(&self, z: &[f64]) -> Result<(), ShootingError> {
         let setup = |m: String| Err(ShootingError::Setup(m));
         if self.arcs.is_empty() {
@@ -222,8 +235,18 @@ impl<'a> Problem<'a> {
                     "arc {i}: parameter unknown (slot {slot}, unknown {j}) out of range"
                 ));
             }
+            if let Some(&(_, j)) = arc
+                .param_unknowns
+                .iter()
+                .find(|&&(_, j)| j >= self.columns())
+            {
+                return setup(format!(
+                    "arc {i}: parameter unknown {j} has no sensitivity column ({} columns)",
+                    self.columns()
+                ));
+            }
             if let End::Unknown(j) = arc.end {
-                if j >= self.n_unknowns {
+                if j >= self.columns() {
                     return setup(format!(
                         "arc {i} ends at unknown {j}, but there are {}",
                         self.n_unknowns

@@ -92,11 +92,17 @@ impl<'a> ShootingSystem<'a> {
             };
             (c.f)(b.t, &b.y, z, Some(&mut d));
             let ct = d.t;
+            // Columns past the trajectory's (unknowns that only the
+            // conditions use) have no Dy or Dt.
+            let kt = traj.k;
             let row = &mut jac[i * k..(i + 1) * k];
             for (col, out) in row.iter_mut().enumerate() {
-                let mut v = cz[col] + ct * b.dt[col];
-                for (r, cyr) in cy.iter().enumerate() {
-                    v += cyr * b.dy[r * k + col];
+                let mut v = cz[col];
+                if col < kt {
+                    v += ct * b.dt[col];
+                    for (r, cyr) in cy.iter().enumerate() {
+                        v += cyr * b.dy[r * kt + col];
+                    }
                 }
                 *out = v;
             }
