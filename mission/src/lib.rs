@@ -277,12 +277,17 @@ impl Mission {
 
     /// Compiles the mission with the current settings.
     pub fn plan(&self) -> Result<Plan, Errors> {
-        let mut b = Builder::new(&self.spec, &self.source, &self.models, &self.settings);
-        let plan = build::build(&mut b);
-        match plan {
-            Some(p) if b.errors.is_empty() => Ok(p),
-            _ => Err(b.errors),
-        }
+        // One deep stack for the whole build: the parser and the checks it
+        // calls grow the stack only when less than half of it is left, so
+        // inside this call none of them maps a new one.
+        costate_codegen::model::deep::with_deep_stack(|| {
+            let mut b = Builder::new(&self.spec, &self.source, &self.models, &self.settings);
+            let plan = build::build(&mut b);
+            match plan {
+                Some(p) if b.errors.is_empty() => Ok(p),
+                _ => Err(b.errors),
+            }
+        })
     }
 
     /// The derived conditions and the declaration, as text for an audit.
