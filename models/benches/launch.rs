@@ -7,30 +7,17 @@
 //!
 //! `cargo bench -p costate-models --bench launch`
 
-use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use costate_models::missions;
 use costate_runtime::shooting::PartialsMode;
 
-/// Best per-call wall time of `f` over batches (the machine is shared:
-/// interference only adds time).
-fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> Duration {
-    let start = Instant::now();
-    black_box(f());
-    let once = start.elapsed().max(Duration::from_nanos(50));
-    let reps = (Duration::from_millis(50).as_nanos() / once.as_nanos()).max(1) as u32;
-    let mut samples = Vec::new();
-    let begin = Instant::now();
-    while samples.len() < 3 || (begin.elapsed() < budget && samples.len() < 50) {
-        let t = Instant::now();
-        for _ in 0..reps {
-            black_box(f());
-        }
-        samples.push(t.elapsed() / reps);
-    }
-    samples.sort();
-    samples[0]
+#[path = "support/best_time.rs"]
+mod best_time;
+
+/// Best per-call time of `f` (batches of 50 ms, 3 to 50 of them).
+fn time<T>(budget: Duration, f: impl FnMut() -> T) -> Duration {
+    best_time::best_time(budget, Duration::from_millis(50), (3, 50), f)
 }
 
 fn ms(d: Duration) -> f64 {

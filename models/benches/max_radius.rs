@@ -5,7 +5,7 @@
 //! `cargo bench -p costate-models --bench max_radius`
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use costate_models::missions;
 use costate_runtime::integrate::Options;
@@ -14,25 +14,12 @@ use costate_runtime::shooting::PartialsMode;
 use costate_runtime::variational::Propagator;
 use costate_runtime::Model;
 
-/// Best (smallest) per-call wall time of `f` over batches of repeated calls,
-/// each batch about 20 ms, for about `budget` overall. The minimum rather than
-/// the median: the machine is shared, and interference only ever adds time.
-fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> Duration {
-    let start = Instant::now();
-    black_box(f());
-    let once = start.elapsed().max(Duration::from_nanos(50));
-    let reps = (Duration::from_millis(20).as_nanos() / once.as_nanos()).max(1) as u32;
-    let mut samples = Vec::new();
-    let begin = Instant::now();
-    while samples.len() < 5 || (begin.elapsed() < budget && samples.len() < 200) {
-        let t = Instant::now();
-        for _ in 0..reps {
-            black_box(f());
-        }
-        samples.push(t.elapsed() / reps);
-    }
-    samples.sort();
-    samples[0]
+#[path = "support/best_time.rs"]
+mod best_time;
+
+/// Best per-call time of `f` (batches of 20 ms, 5 to 200 of them).
+fn time<T>(budget: Duration, f: impl FnMut() -> T) -> Duration {
+    best_time::best_time(budget, Duration::from_millis(20), (5, 200), f)
 }
 
 fn us(d: Duration) -> f64 {
