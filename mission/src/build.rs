@@ -41,7 +41,7 @@ use costate_runtime::Model;
 use crate::error::Errors;
 use crate::plan::{
     ArcPlan, CondKind, CondPlan, EndPlan, FigurePlan, InitialPlan, JunctionPlan, MultiplierStart,
-    Plan, TablePlan,
+    ObjectivePlan, Plan, TablePlan,
 };
 use crate::point::{
     ArcParams, ExprEvent, ExprJunction, HamiltonianTerm, InputClosure, InputFn, Layout, PointFn,
@@ -829,6 +829,12 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
             None
         }
     });
+    // The objective's value at the final point, for ranking the solutions of
+    // a multi-start (`multistart`); `sign` makes larger better.
+    let objective_plan = phi.map(|e| ObjectivePlan {
+        sign,
+        f: b.point_fn(&mut s, layout, e, false, &params),
+    });
     let mut conditions: Vec<CondPlan> = Vec::new();
     let mut psi: Vec<ExprId> = Vec::new();
     for (i, t) in spec.target.iter().enumerate() {
@@ -1187,6 +1193,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         conditions,
         multipliers,
         figures,
+        objective: objective_plan,
         table,
         options: Options::new(rtol, atol),
     })

@@ -21,7 +21,8 @@
 //! [`tape`] (compiled expressions), [`point`] (conditions, events and
 //! junctions over a point of the trajectory), [`build`] (resolution and the
 //! derived conditions) into [`plan`], then [`solve`] (Newton, continuation,
-//! figures, table) producing an [`Outcome`] and a [`Table`].
+//! figures, table) producing an [`Outcome`] and a [`Table`], and
+//! [`multistart`] (the same Newton from many guesses, in parallel).
 //!
 //! Why a file and not a Rust builder or macro: a mission file is loaded by
 //! `costate solve --mission FILE` for any registered model without
@@ -33,6 +34,7 @@
 
 pub mod build;
 pub mod error;
+pub mod multistart;
 pub mod ordered;
 pub mod outcome;
 pub mod plan;

@@ -79,6 +79,13 @@ pub struct FigurePlan {
     pub unit: String,
 }
 
+/// The objective `Phi` at the end of the last arc, signed so that larger is
+/// better (`sign` is -1 for `minimize`).
+pub struct ObjectivePlan {
+    pub sign: f64,
+    pub f: PointFn,
+}
+
 /// The initial state `y0(z)`: outputs `y0` then `dy0/dz` row-major.
 pub struct InitialPlan {
     pub tape: Tape,
@@ -118,6 +125,7 @@ pub struct Plan {
     pub conditions: Vec<CondPlan>,
     pub multipliers: Option<MultiplierStart>,
     pub figures: Vec<FigurePlan>,
+    pub objective: Option<ObjectivePlan>,
     pub table: Option<TablePlan>,
     pub options: Options,
 }

@@ -91,7 +91,7 @@ impl Mission {
     }
 
     /// Solves from the declared guesses (or `warm`, every unknown), once.
-    fn solve_once(
+    pub(crate) fn solve_once(
         &self,
         plan: &Plan,
         warm: Option<&[f64]>,
@@ -282,7 +282,7 @@ impl Mission {
     }
 
     /// Fills the figures (and the drift of H) from a shot at `z`; returns the table.
-    fn figures(
+    pub(crate) fn figures(
         &self,
         plan: &Plan,
         z: &[f64],
@@ -356,6 +356,27 @@ impl Mission {
             columns: t.columns.clone(),
             rows,
         })
+    }
+}
+
+impl Mission {
+    /// The objective `Phi` at the end of the trajectory of `z` (NaN when the
+    /// mission has none or the trajectory cannot be integrated).
+    pub(crate) fn objective_value(&self, plan: &Plan, z: &[f64]) -> f64 {
+        let Some(obj) = &plan.objective else {
+            return f64::NAN;
+        };
+        let system = plan.system(PartialsMode::Integrated);
+        let Ok(traj) = system.problem.shoot(z, false) else {
+            return f64::NAN;
+        };
+        let i = plan.arcs.len() - 1;
+        let end = &traj.arcs[i].end;
+        let a = &plan.arcs[i];
+        let p = a.params.at_time(z, end.t);
+        let mut extra = vec![a.model.hamiltonian(end.t, &end.y, &p); 1 + a.model.n_controls()];
+        a.model.control_values(end.t, &end.y, &p, &mut extra[1..]);
+        obj.f.value(end.t, &end.y, z, &extra)
     }
 }
 

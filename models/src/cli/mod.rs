@@ -9,6 +9,7 @@ pub mod list;
 pub mod map;
 pub mod merge;
 pub mod missions;
+pub mod multistart;
 pub mod plot;
 pub mod propagate;
 mod read;

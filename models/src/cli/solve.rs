@@ -1,7 +1,8 @@
 //! `costate solve (MISSION | --mission FILE) [--json] [--set NAME=VALUE]...
 //! [--out DIR] [--partials integrated|differences] [--list-parameters]
 //! [--continue NAME=FROM:TO] [--tolerance X] [--max-iterations N]
-//! [--max-step X] [--no-continuation]`.
+//! [--max-step X] [--no-continuation] [--starts N [--spread X] [--seed N]
+//! [--jobs N]]`.
 //!
 //! Solves a mission's boundary-value problem by Newton-Raphson shooting and
 //! prints the iteration report, the unknowns, the figures and where the
@@ -63,6 +64,20 @@ pub struct Args {
     /// Newton: largest scaled step (a trust bound; `inf` for none).
     #[arg(long)]
     pub max_step: Option<f64>,
+    /// Multi-start: solve from N guesses (the declared one and N - 1
+    /// perturbed ones) in parallel and report the distinct solutions, best
+    /// first; the files and the JSON object are the best solution's.
+    #[arg(long, value_name = "N", conflicts_with = "continue_")]
+    pub starts: Option<usize>,
+    /// Multi-start: each guess times 1 + X U(-1, 1).
+    #[arg(long, value_name = "X", default_value_t = 0.5, requires = "starts")]
+    pub spread: f64,
+    /// Multi-start: seed of the guesses (the same seed gives the same guesses).
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "starts")]
+    pub seed: u64,
+    /// Multi-start: threads (default: the machine's cores).
+    #[arg(long, value_name = "N", requires = "starts")]
+    pub jobs: Option<usize>,
 }
 
 /// How the Newton Jacobian is computed.
@@ -186,7 +201,16 @@ pub fn run(args: Args) -> Result<(), CliError> {
         }
         return Ok(());
     }
-    let (outcome, table) = mission.solve().map_err(CliError::new)?;
+    let (outcome, table, starts) = match args.starts {
+        Some(n) => {
+            let (o, t, summary) = super::multistart::solve(&args, &mission, n)?;
+            (o, t, Some(summary))
+        }
+        None => {
+            let (o, t) = mission.solve().map_err(CliError::new)?;
+            (o, t, None)
+        }
+    };
     let out_dir = args
         .out
         .clone()
@@ -203,7 +227,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
 
     if args.json {
-        println!("{}", outcome.to_json());
+        let mut j = outcome.to_json();
+        if let Some(m) = starts {
+            j["multistart"] = m;
+        }
+        println!("{j}");
     } else {
         println!(
             "{}: Newton-Raphson with {}\n",
