@@ -35,7 +35,7 @@ use costate_codegen::{ExprId, Program, SymKind};
 use costate_runtime::integrate::{Direction, Options};
 use costate_runtime::model::{ParamKind, Shape};
 use costate_runtime::newton::Unknown;
-use costate_runtime::shooting::{Point, Select, Source as Carry};
+use costate_runtime::shooting::{Flow, Point, Select, Source as Carry};
 use costate_runtime::Model;
 
 use crate::error::Errors;
@@ -54,10 +54,14 @@ use crate::MissionError;
 /// Looks a model up by its registered name.
 pub type Registry<'r> = &'r dyn Fn(&str) -> Option<&'static dyn Model>;
 
+/// Looks a closed-form arc flow up by its registered name.
+pub type FlowRegistry<'r> = &'r dyn Fn(&str) -> Option<&'static dyn Flow>;
+
 pub(crate) struct Builder<'m> {
     pub spec: &'m MissionSpec,
     pub src: &'m Source,
     pub models: &'m [&'static dyn Model],
+    pub flows: &'m [Option<&'static dyn Flow>],
     pub settings: &'m Settings,
     pub errors: Errors,
     /// Declared unknowns, then the multipliers.
@@ -94,6 +98,7 @@ impl<'m> Builder<'m> {
         spec: &'m MissionSpec,
         src: &'m Source,
         models: &'m [&'static dyn Model],
+        flows: &'m [Option<&'static dyn Flow>],
         settings: &'m Settings,
     ) -> Self {
         let mut unknowns: Vec<String> = spec
@@ -116,6 +121,7 @@ impl<'m> Builder<'m> {
             spec,
             src,
             models,
+            flows,
             settings,
             errors: Errors::default(),
             used: vec![false; n_declared],
@@ -387,6 +393,34 @@ impl<'m> Builder<'m> {
             unknowns,
             inputs,
             input_rates,
+        }
+    }
+
+    /// The arc's closed-form flow, checked against its model, parameters and
+    /// end (a flow arc ends at a time and has constant parameters).
+    fn flow(
+        &mut self,
+        i: usize,
+        params: &ArcParams,
+        end: &Option<EndPlan>,
+    ) -> Option<&'static dyn Flow> {
+        let flow = self.flows.get(i).copied().flatten()?;
+        let arc = &self.spec.arc[i];
+        let item = format!("arc {}", arc.name.get_ref());
+        let at = arc.flow.as_ref().expect("a resolved flow was named");
+        let problem = if matches!(end, Some(EndPlan::Event { .. })) {
+            Some("an arc with a closed-form flow ends at a time (`end = { at = ... }`), not on an event".to_string())
+        } else if !params.unknowns.is_empty() || params.inputs.is_some() {
+            Some("an arc with a closed-form flow takes constant parameters (no unknown, no input of t)".to_string())
+        } else {
+            flow.check(self.models[i], &params.values).err()
+        };
+        match problem {
+            Some(m) => {
+                self.fail(self.src.error(at, &item, m));
+                None
+            }
+            None => Some(flow),
         }
     }
 
@@ -776,6 +810,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         } else {
             None
         };
+        let flow = b.flow(i, &params, &end);
         if let Some(end) = end {
             arc_plans.push(ArcPlan {
                 name: spec.arc[i].name.get_ref().clone(),
@@ -783,6 +818,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 params,
                 end,
                 junction,
+                flow,
             });
         }
     }

@@ -44,7 +44,7 @@ pub mod spec;
 pub mod table;
 pub mod tape;
 
-pub use build::Registry;
+pub use build::{FlowRegistry, Registry};
 pub use error::{Errors, MissionError};
 pub use outcome::{Outcome, PathStep};
 pub use plan::Plan;
@@ -53,6 +53,7 @@ pub use solve::SolveOptions;
 pub use spec::MissionSpec;
 pub use table::Table;
 
+use costate_runtime::shooting::Flow;
 use costate_runtime::Model;
 
 use build::Builder;
@@ -65,6 +66,8 @@ pub struct Mission {
     pub source: Source,
     /// The model of each arc.
     pub models: Vec<&'static dyn Model>,
+    /// The closed-form flow of each arc that names one.
+    pub flows: Vec<Option<&'static dyn Flow>>,
     pub settings: Settings,
 }
 
@@ -80,8 +83,18 @@ impl std::fmt::Debug for Mission {
 impl Mission {
     /// Reads a mission file's text (`file` names it in messages) and resolves it.
     pub fn from_toml(file: &str, text: &str, registry: Registry<'_>) -> Result<Mission, Errors> {
+        Mission::from_toml_with_flows(file, text, registry, &|_| None)
+    }
+
+    /// [`Mission::from_toml`] with the closed-form arc flows arcs may name.
+    pub fn from_toml_with_flows(
+        file: &str,
+        text: &str,
+        registry: Registry<'_>,
+        flows: FlowRegistry<'_>,
+    ) -> Result<Mission, Errors> {
         let spec = MissionSpec::from_toml(file, text)?;
-        Mission::load(spec, Source::new(file, text), registry)
+        Mission::load_with_flows(spec, Source::new(file, text), registry, flows)
     }
 
     /// Resolves a declaration: models, settings, and a trial build with the
@@ -90,6 +103,16 @@ impl Mission {
         spec: MissionSpec,
         source: Source,
         registry: Registry<'_>,
+    ) -> Result<Mission, Errors> {
+        Mission::load_with_flows(spec, source, registry, &|_| None)
+    }
+
+    /// [`Mission::load`] with the closed-form arc flows arcs may name.
+    pub fn load_with_flows(
+        spec: MissionSpec,
+        source: Source,
+        registry: Registry<'_>,
+        flow_registry: FlowRegistry<'_>,
     ) -> Result<Mission, Errors> {
         let mut errors = Errors::default();
         let mut source = source;
@@ -140,6 +163,24 @@ impl Mission {
                         scope::short(a.model.get_ref())
                     ),
                 )),
+            }
+        }
+        let mut flows = Vec::new();
+        for a in &spec.arc {
+            let Some(f) = &a.flow else {
+                flows.push(None);
+                continue;
+            };
+            match flow_registry(f.get_ref()) {
+                Some(flow) => flows.push(Some(flow)),
+                None => {
+                    flows.push(None);
+                    errors.push(source.error(
+                        f,
+                        &format!("arc {}", a.name.get_ref()),
+                        format!("no registered flow `{}`", scope::short(f.get_ref())),
+                    ))
+                }
             }
         }
         let mut settings = Settings::default();
@@ -229,6 +270,7 @@ impl Mission {
             spec,
             source,
             models,
+            flows,
             settings,
         };
         mission
@@ -281,7 +323,13 @@ impl Mission {
         // calls grow the stack only when less than half of it is left, so
         // inside this call none of them maps a new one.
         costate_codegen::model::deep::with_deep_stack(|| {
-            let mut b = Builder::new(&self.spec, &self.source, &self.models, &self.settings);
+            let mut b = Builder::new(
+                &self.spec,
+                &self.source,
+                &self.models,
+                &self.flows,
+                &self.settings,
+            );
             let plan = build::build(&mut b);
             match plan {
                 Some(p) if b.errors.is_empty() => Ok(p),
@@ -316,8 +364,11 @@ impl Mission {
                 ),
                 _ => String::new(),
             };
+            let flow = self.flows[i].map_or(String::new(), |f| {
+                format!(", closed-form flow {}", f.name())
+            });
             s += &format!(
-                "  {}. {} (model {}), {end}\n",
+                "  {}. {} (model {}{flow}), {end}\n",
                 i + 1,
                 a.name.get_ref(),
                 self.models[i].name()

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use costate_runtime::integrate::{Direction, Options};
 use costate_runtime::newton::Unknown;
 use costate_runtime::shooting::{
-    self, Condition, End, Junction, PartialsMode, Point, Problem, Select, ShootingSystem, Surface,
+    self, Condition, End, Flow, Junction, PartialsMode, Point, Problem, Select, ShootingSystem, Surface,
 };
 use costate_runtime::Model;
 
@@ -37,6 +37,8 @@ pub struct ArcPlan {
     pub end: EndPlan,
     /// How this arc starts from the previous one (`None` for the first).
     pub junction: Option<JunctionPlan>,
+    /// A closed-form flow instead of the integration.
+    pub flow: Option<&'static dyn Flow>,
 }
 
 /// What a condition computes.
@@ -168,6 +170,9 @@ impl Plan {
                 }
                 for &(slot, j) in &a.params.unknowns {
                     arc = arc.with_param_unknown(slot, j);
+                }
+                if let Some(f) = a.flow {
+                    arc = arc.with_flow(f);
                 }
                 arc
             })

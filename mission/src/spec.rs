@@ -153,6 +153,10 @@ pub struct ArcSpec {
     /// or exactly the name of an unknown.
     #[serde(default)]
     pub params: OrderedMap<Text>,
+    /// A closed-form flow of the model that replaces the integration (a
+    /// registered name, e.g. `kepler_polar`); the arc then ends at a time.
+    #[serde(default)]
+    pub flow: Option<Text>,
     pub end: EndSpec,
     /// How this arc starts from the previous one's end: variables not listed
     /// are carried over by name.

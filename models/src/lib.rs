@@ -9,6 +9,7 @@ pub mod classic;
 pub mod cli;
 pub mod coast;
 pub mod domains;
+pub mod kepler_flow;
 pub mod missions;
 pub mod orbital;
 pub mod polar;

@@ -1,5 +1,6 @@
 //! Every model the command line knows, by name.
 
+use costate_runtime::shooting::Flow;
 use costate_runtime::Model;
 
 /// All registered models, in the order `costate list` prints them.
@@ -29,6 +30,16 @@ pub fn models() -> Vec<&'static dyn Model> {
 /// Look a model up by its registered name.
 pub fn find(name: &str) -> Option<&'static dyn Model> {
     models().into_iter().find(|m| m.name() == name)
+}
+
+/// Every closed-form arc flow a mission may name (`flow = "..."` on an arc).
+pub fn flows() -> Vec<&'static dyn Flow> {
+    vec![&crate::kepler_flow::KEPLER_POLAR]
+}
+
+/// Look a flow up by its name.
+pub fn find_flow(name: &str) -> Option<&'static dyn Flow> {
+    flows().into_iter().find(|f| f.name() == name)
 }
 
 /// The sample ranges of a registered model (`Model::sample_ranges`).

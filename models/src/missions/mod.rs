@@ -117,7 +117,12 @@ impl Mission {
     /// A mission file's text (`file` names it in messages).
     pub fn from_toml(file: &str, text: &str) -> Result<Mission, Errors> {
         Ok(Mission {
-            mission: costate_mission::Mission::from_toml(file, text, &registry)?,
+            mission: costate_mission::Mission::from_toml_with_flows(
+                file,
+                text,
+                &registry,
+                &crate::registry::find_flow,
+            )?,
             options: SolveOptions::default(),
         })
     }

@@ -1,5 +1,6 @@
 //! One arc: a model, its parameters and inputs, and how it ends.
 
+use super::Flow;
 use crate::integrate::Direction;
 use crate::Model;
 
@@ -117,6 +118,9 @@ pub struct Arc<'a> {
     /// Their sensitivity columns are forced by `dF/dp` on this arc.
     pub param_unknowns: Vec<(usize, usize)>,
     pub end: End<'a>,
+    /// A closed-form flow that replaces the integration ([`Flow`]); the arc
+    /// must then end at a time (fixed or unknown), not on an event.
+    pub flow: Option<&'a dyn Flow>,
 }
 
 impl<'a> Arc<'a> {
@@ -127,11 +131,18 @@ impl<'a> Arc<'a> {
             inputs: None,
             param_unknowns: Vec::new(),
             end,
+            flow: None,
         }
     }
 
     pub fn with_inputs(mut self, inputs: Inputs<'a>) -> Self {
         self.inputs = Some(inputs);
+        self
+    }
+
+    /// Replaces the integration of this arc by the closed-form `flow`.
+    pub fn with_flow(mut self, flow: &'a dyn Flow) -> Self {
+        self.flow = Some(flow);
         self
     }
 

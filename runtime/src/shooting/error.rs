@@ -24,6 +24,8 @@ pub enum ShootingError {
     /// The trajectory grazes the event surface of arc `arc` (`g' = 0`), so the
     /// event time does not depend smoothly on the unknowns.
     TangentialEvent { arc: usize, t: f64, g_dot: f64 },
+    /// The closed-form flow of arc `arc` does not cover the point.
+    Flow { arc: usize, message: String },
     /// A state, sensitivity or junction value became non-finite.
     NonFinite { arc: usize, what: &'static str },
 }
@@ -45,6 +47,7 @@ impl fmt::Display for ShootingError {
                 f,
                 "arc {arc}: trajectory grazes the event surface at t = {t} (g' = {g_dot:e})"
             ),
+            ShootingError::Flow { arc, message } => write!(f, "arc {arc}: {message}"),
             ShootingError::NonFinite { arc, what } => write!(f, "arc {arc}: non-finite {what}"),
         }
     }

@@ -32,6 +32,10 @@
 //! (Newton through a junction and an event) and the `max-radius` mission in
 //! `costate-models`.
 //!
+//! An arc with a closed-form [`Flow`] (a Kepler coast) is not integrated: its
+//! end is the flow's map and its fixed-time sensitivity `Phi S` with the
+//! flow's Jacobian `Phi` (see [`Flow`]).
+//!
 //! # How sensitivities cross arc boundaries
 //!
 //! Inside an arc the fixed-time sensitivity `S = dy/dz` obeys the variational
@@ -75,6 +79,8 @@ mod arc;
 mod condition;
 mod crossing;
 mod error;
+mod flow;
+mod flow_run;
 mod junction;
 mod problem;
 mod propagate;
@@ -85,6 +91,7 @@ mod trajectory;
 pub use arc::{Arc, End, EventClosures, EventFunction, Inputs, Surface};
 pub use condition::{Condition, ConditionPartials, Point};
 pub use error::ShootingError;
+pub use flow::Flow;
 pub use junction::{Junction, Map, Select, Source};
 pub use problem::{InitialState, Problem};
 pub use record::{ArcObserver, Recorder, Sample};

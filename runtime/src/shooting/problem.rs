@@ -1,6 +1,7 @@
 //! A multi-arc problem and one shot through it.
 
 use super::crossing::{self, check_finite};
+use super::flow_run as flow;
 use super::record::{Adapter, ArcObserver};
 use super::{propagate, Arc, ArcRun, Boundary, End, Junction, ShootingError, Trajectory};
 use crate::integrate::Options;
@@ -116,29 +117,37 @@ impl<'a> Problem<'a> {
                     t_end: t1,
                 });
             }
-            let mut adapter = Adapter {
-                arc: i,
-                n,
-                inner: &mut *observer,
+            let (t_end, stats) = match arc.flow {
+                Some(flow) => {
+                    flow::run(flow, i, &p, t, t1, &mut y_run, &mut s_run, k, observer)?;
+                    (t1, Default::default())
+                }
+                None => {
+                    let mut adapter = Adapter {
+                        arc: i,
+                        n,
+                        inner: &mut *observer,
+                    };
+                    let out = propagate::propagate(
+                        arc,
+                        i,
+                        &p,
+                        &self.options,
+                        self.control_sensitivities,
+                        t,
+                        t1,
+                        event,
+                        &mut y_run,
+                        &mut s_run,
+                        k,
+                        &mut adapter,
+                    )?;
+                    if event.is_some() && !out.event {
+                        return Err(ShootingError::EventNotReached { arc: i, t_max: t1 });
+                    }
+                    (out.t, out.stats)
+                }
             };
-            let out = propagate::propagate(
-                arc,
-                i,
-                &p,
-                &self.options,
-                self.control_sensitivities,
-                t,
-                t1,
-                event,
-                &mut y_run,
-                &mut s_run,
-                k,
-                &mut adapter,
-            )?;
-            if event.is_some() && !out.event {
-                return Err(ShootingError::EventNotReached { arc: i, t_max: t1 });
-            }
-            let t_end = out.t;
             let y_end = y_run;
             check_finite(&y_end, i, "state")?;
             check_finite(&s_run, i, "sensitivity")?;
@@ -157,8 +166,8 @@ impl<'a> Problem<'a> {
                     dt: dt_end.clone(),
                     dy: dy_end.clone(),
                 },
-                steps: out.stats.accepted,
-                evaluations: out.stats.evaluations,
+                steps: stats.accepted,
+                evaluations: stats.evaluations,
             });
 
             match self.junctions.get(i).filter(|_| i + 1 < self.arcs.len()) {
@@ -244,6 +253,18 @@ impl<'a> Problem<'a> {
                     "arc {i}: parameter unknown {j} has no sensitivity column ({} columns)",
                     self.columns()
                 ));
+            }
+            if arc.flow.is_some() {
+                if matches!(arc.end, End::Event { .. }) {
+                    return setup(format!(
+                        "arc {i}: a closed-form flow ends at a time, not on an event"
+                    ));
+                }
+                if !arc.param_unknowns.is_empty() || arc.inputs.is_some() {
+                    return setup(format!(
+                        "arc {i}: a closed-form flow takes constant parameters (no unknowns, no inputs)"
+                    ));
+                }
             }
             if let End::Unknown(j) = arc.end {
                 if j >= self.columns() {

@@ -9,6 +9,11 @@ pub trait ArcObserver {
     fn wants_dense(&self) -> bool {
         false
     }
+    /// Whether it keeps what it sees (an arc with a closed-form flow is then
+    /// sampled for it; for `()` it is not).
+    fn records(&self) -> bool {
+        true
+    }
     #[allow(clippy::too_many_arguments)]
     fn on_step(
         &mut self,
@@ -22,6 +27,9 @@ pub trait ArcObserver {
 }
 
 impl ArcObserver for () {
+    fn records(&self) -> bool {
+        false
+    }
     fn on_step(&mut self, _: usize, _: f64, _: &[f64], _: f64, _: &[f64], _: Option<&DenseOutput>) {
     }
 }
