@@ -28,10 +28,11 @@
 //! then refined by two Newton steps in the dual type, which makes the first
 //! and second derivatives of its root exact.
 //!
-//! **Range.** Bound orbits (`1/a > 0`) with `e < 0.9`: the revolutions swept
-//! are counted from `dE`, which stays within `pi` of the angle swept while
-//! `|f - E| < pi/2` (true minus eccentric anomaly; `max |f - E| = 1.35` at
-//! `e = 0.9`).
+//! **Range.** Bound orbits (`1/a > 0`, `e < 1`). The Lagrange coefficients
+//! give the angle swept modulo `2 pi`; the whole revolutions are counted from
+//! the true anomalies of the two ends in `f64` (from `dE` itself on a nearly
+//! circular orbit, where `|f - E| <= 2e` is far below `pi`), and they carry no
+//! derivative.
 
 use std::f64::consts::PI;
 
@@ -44,9 +45,6 @@ pub struct KeplerPolar;
 
 /// The shipped instance.
 pub static KEPLER_POLAR: KeplerPolar = KeplerPolar;
-
-/// Largest eccentricity the flow accepts (see the module documentation).
-pub const E_MAX: f64 = 0.9;
 
 /// Kepler's state map over `tau` of `[r, theta, u_r, u_theta]` (GM = 1).
 pub fn kepler_state<D: DualNum<Primitive = f64> + Copy>(
@@ -69,9 +67,9 @@ pub fn kepler_state<D: DualNum<Primitive = f64> + Copy>(
     let b_o = -ur * c + w * s;
     let inv_a = r.recip() * 2.0 - (ur * ur + ut * ut);
     let e = (a_o.re().hypot(b_o.re())) / z.re();
-    if !(inv_a.re() > 0.0) || !(e < E_MAX) {
+    if !(inv_a.re() > 0.0 && e < 1.0) {
         return Err(format!(
-            "coast on an orbit with 1/a = {}, e = {e}: the closed-form coast covers ellipses with e < {E_MAX}",
+            "coast on an orbit with 1/a = {}, e = {e}: the closed-form coast covers ellipses only",
             inv_a.re()
         ));
     }
@@ -95,13 +93,30 @@ pub fn kepler_state<D: DualNum<Primitive = f64> + Copy>(
     let g = D::from(tau) - (de - sn) / n;
     // The end point in the radial-transverse frame of the start.
     let dth_mod = (g * ut).atan2(f * r + g * ur);
-    let k = ((de0 - dth_mod.re()) / (2.0 * PI)).round();
+    let k = ((swept(q.re(), p.re(), de0) - dth_mod.re()) / (2.0 * PI)).round();
     let th2 = th + dth_mod + 2.0 * PI * k;
     let (s2, c2) = th2.sin_cos();
     let ut2 = z + a_o * c2 + b_o * s2; // (4.6), (3.13)
     let r2 = (z * ut2).recip();
     let ur2 = a_o * s2 - b_o * c2;
     Ok([r2, th2, ur2, ut2])
+}
+
+/// The true anomaly swept while the eccentric anomaly moves by `de` from
+/// `E0` (`e cos E0 = q`, `e sin E0 = p`), continuous across revolutions.
+fn swept(q: f64, p: f64, de: f64) -> f64 {
+    let e = q.hypot(p);
+    if e < 1e-3 {
+        return de;
+    }
+    let e0 = p.atan2(q);
+    let true_anomaly = |big_e: f64| {
+        let k = ((big_e + PI) / (2.0 * PI)).floor();
+        let r = big_e - 2.0 * PI * k;
+        2.0 * ((1.0 + e).sqrt() * (r / 2.0).sin()).atan2((1.0 - e).sqrt() * (r / 2.0).cos())
+            + 2.0 * PI * k
+    };
+    true_anomaly(e0 + de) - true_anomaly(e0)
 }
 
 /// The root `dE` of `dE - q sin dE + p (1 - cos dE) = m` (`q^2 + p^2 = e^2 < 1`):

@@ -139,6 +139,10 @@ fn the_event_form_converges_to_the_same_transfer() {
     let mut events = String::new();
     for line in text.lines() {
         let l = line.trim_start();
+        // Event ends need the integrated coast.
+        if l.starts_with("flow = ") {
+            continue;
+        }
         if l.starts_with("{ name = \"t1\"")
             || l.starts_with("{ name = \"t2\"")
             || l.starts_with("{ name = \"cutoff\"")
@@ -310,4 +314,177 @@ fn the_gravity_loss_decreases_with_the_thrust() {
         last = phi;
     }
     assert!(last - hohmann < 1e-4, "{last} vs {hohmann}");
+}
+
+/// The shipped mission with its coast integrated instead of mapped.
+fn integrated_coast_mission() -> missions::Mission {
+    let text = missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "veubeke-transfer")
+        .unwrap()
+        .1;
+    assert!(text.contains("flow = \"kepler_polar\""));
+    let integrated: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("flow = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    missions::Mission::from_toml("integrated.toml", &integrated).unwrap()
+}
+
+/// The coast arc kind (`flow = "kepler_polar"`): shot from the solution's
+/// unknowns, the mapped coast ends where the integrated one does (1e-10,
+/// relative), with the same boundary sensitivities (1e-7: the integrated ones
+/// carry the integrator's error), and both solves give the same transfer.
+#[test]
+fn the_coast_arc_kind_equals_the_integrated_coast() {
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    assert!(sol.outcome.converged);
+    let integ = integrated_coast_mission();
+    let (pf, pi) = (m.mission.plan().unwrap(), integ.mission.plan().unwrap());
+    let (sf, si) = (
+        pf.system(PartialsMode::Integrated),
+        pi.system(PartialsMode::Integrated),
+    );
+    let tf = sf.problem.shoot(&sol.z, true).unwrap();
+    let ti = si.problem.shoot(&sol.z, true).unwrap();
+    assert_eq!(tf.arcs[1].steps, 0, "the mapped coast takes no step");
+    assert!(ti.arcs[1].steps > 10);
+    let (ef, ei) = (&tf.arcs[1].end, &ti.arcs[1].end);
+    let mut worst = 0.0f64;
+    for (a, b) in ef.y.iter().zip(&ei.y) {
+        worst = worst.max((a - b).abs() / (1.0 + b.abs()));
+    }
+    println!("mapped vs integrated coast end: {worst:.1e}");
+    assert!(worst < 1e-10, "{worst:e}");
+    let mut worst_d = 0.0f64;
+    for (a, b) in ef.dy.iter().zip(&ei.dy) {
+        worst_d = worst_d.max((a - b).abs() / (1.0 + b.abs()));
+    }
+    println!("mapped vs integrated coast sensitivities: {worst_d:.1e}");
+    assert!(worst_d < 1e-7, "{worst_d:e}");
+    let (o, _) = integ.solve().unwrap();
+    assert!(o.converged);
+    for name in ["phi_total", "theta_relight", "tf"] {
+        let (a, b) = (sol.outcome.figure(name).unwrap(), o.figure(name).unwrap());
+        assert!((a - b).abs() < 1e-9, "{name}: mapped {a} vs integrated {b}");
+    }
+}
+
+/// A coast point off the optimum (H != 0, where the section-3 constants do
+/// not hold but the adjoint map does): the `kepler_polar` map equals the
+/// integrated `polar_veubeke` coast (1e-10), and its Jacobian equals central
+/// differences of the map (1e-7; the differences themselves are good to
+/// about 6e-9 on the long coast, their truncation and rounding balanced).
+#[test]
+fn the_closed_form_coast_is_exact_and_its_partials_are_central_differences() {
+    let pm = find("polar_veubeke").unwrap();
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    // an ellipse (e = 0.2) part of a revolution, and one of e = 0.72 over
+    // more than one, with costates that make H != 0
+    let cases = [
+        ([1.05, 0.9, 0.08, 1.02, 1.2, 2.1, 0.3, -0.4, 2.5, -1.3], 3.1),
+        ([1.0, -0.4, 0.3, 1.25, 1.0, 0.7, -0.2, 0.9, -1.1, -0.6], 40.0),
+    ];
+    for (y0, tau) in cases {
+        check_kepler_polar(&p, y0, tau);
+    }
+}
+
+fn check_kepler_polar(p: &[f64], y0: [f64; 10], tau: f64) {
+    use costate_models::kepler_flow::KEPLER_POLAR;
+    use costate_runtime::integrate::Options;
+    use costate_runtime::shooting::{Arc, End, Problem};
+    let pm = find("polar_veubeke").unwrap();
+    let p = p.to_vec();
+    let h = pm.hamiltonian(0.0, &y0, &p);
+    assert!(h.abs() > 1e-2, "{h}");
+    let mut y1 = [0.0; 10];
+    let mut jac = [0.0; 100];
+    KEPLER_POLAR
+        .map_polar(&y0, tau, &mut y1, Some(&mut jac))
+        .unwrap();
+    let init: costate_runtime::shooting::InitialState<'_> =
+        Box::new(move |_z: &[f64], y: &mut [f64], _d: Option<&mut [f64]>| y.copy_from_slice(&y0));
+    let prob = Problem::single(
+        0.0,
+        init,
+        Arc::new(pm, p.clone(), End::At(tau)),
+        0,
+        Options::new(1e-13, 1e-13),
+    );
+    let traj = prob.shoot(&[], false).unwrap();
+    let yi = &traj.last().y;
+    let mut worst = 0.0f64;
+    for (a, b) in y1.iter().zip(yi) {
+        worst = worst.max((a - b).abs() / (1.0 + b.abs()));
+    }
+    println!("kepler_polar vs integrated, H = {h:.3}, tau = {tau}: {worst:.1e}");
+    assert!(worst < 1e-10, "{worst:e}");
+    // Fourth-order central differences: the long coast's Jacobian has
+    // entries of a few hundred, whose second-order truncation and rounding
+    // would otherwise hide a wrong partial.
+    let mut worst_j = 0.0f64;
+    for k in 0..10 {
+        let step = 3e-5 * (1.0 + y0[k].abs());
+        let at = |d: f64| {
+            let mut y = y0;
+            y[k] += d;
+            let mut o = [0.0; 10];
+            KEPLER_POLAR.map_polar(&y, tau, &mut o, None).unwrap();
+            o
+        };
+        let (p2, p1, m1, m2) = (at(2.0 * step), at(step), at(-step), at(-2.0 * step));
+        for i in 0..10 {
+            let fd = (8.0 * (p1[i] - m1[i]) - (p2[i] - m2[i])) / (12.0 * step);
+            worst_j = worst_j.max((fd - jac[i * 10 + k]).abs() / (1.0 + fd.abs()));
+        }
+    }
+    println!("kepler_polar Jacobian vs central differences: {worst_j:.1e}");
+    assert!(worst_j < 1e-7, "{worst_j:e}");
+}
+
+/// At H = 0 (the solution's cutoff) the adjoint map is de Veubeke's transfer
+/// of variables: the section-3 constants z, A, B, lam_z, lam_A, lam_B carried
+/// to the relight angle (`costate_models::coast::coast_to`) give the same
+/// point (1e-10); an orbit the closed form does not cover is an error, not a
+/// panic.
+#[test]
+fn the_closed_form_coast_at_h_zero_is_the_transfer_of_variables() {
+    use costate_models::kepler_flow::KEPLER_POLAR;
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    let plan = m.mission.plan().unwrap();
+    let traj = plan
+        .system(PartialsMode::Integrated)
+        .problem
+        .shoot(&sol.z, false)
+        .unwrap();
+    let pm = find("polar_veubeke").unwrap();
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    let cut = &traj.arcs[0].end;
+    let yc: [f64; 10] = cut.y.as_slice().try_into().unwrap();
+    let h = pm.hamiltonian(cut.t, &yc, &p);
+    for theta2 in [yc[1] + 0.5, yc[1] + 2.0, yc[1] + 2.5227] {
+        let (t2, y2) = costate_models::coast::coast_to(cut.t, &yc, h, theta2).unwrap();
+        let mut y1 = [0.0; 10];
+        KEPLER_POLAR
+            .map_polar(&yc, t2 - cut.t, &mut y1, None)
+            .unwrap();
+        let mut worst = 0.0f64;
+        for (a, b) in y1.iter().zip(&y2) {
+            worst = worst.max((a - b).abs() / (1.0 + b.abs()));
+        }
+        assert!(worst < 1e-10, "theta2 = {theta2}: {worst:e}");
+    }
+    let mut out = [0.0; 10];
+    let mut escape = yc;
+    escape[3] = 2.0; // u_theta above escape speed
+    let e = KEPLER_POLAR.map_polar(&escape, 1.0, &mut out, None);
+    assert!(e.is_err_and(|m| m.contains("ellipses only")));
 }
