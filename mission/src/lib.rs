@@ -323,8 +323,10 @@ impl Mission {
         // calls grow the stack only when less than half of it is left, so
         // inside this call none of them maps a new one.
         costate_codegen::model::deep::with_deep_stack(|| {
+            let active = self.active_targets()?;
+            let spec = active.as_ref().unwrap_or(&self.spec);
             let mut b = Builder::new(
-                &self.spec,
+                spec,
                 &self.source,
                 &self.models,
                 &self.flows,
@@ -336,6 +338,40 @@ impl Mission {
                 _ => Err(b.errors),
             }
         })
+    }
+
+    /// The declaration without the targets whose `when` is not positive with
+    /// the current settings (`None`: every target applies).
+    fn active_targets(&self) -> Result<Option<MissionSpec>, Errors> {
+        if self.spec.target.iter().all(|t| t.when.is_none()) {
+            return Ok(None);
+        }
+        let mut s = Scope::new("the settings");
+        for name in self.settings.names() {
+            s.scalar(name, costate_codegen::SymKind::Param);
+        }
+        let values = self.settings.values();
+        let mut spec = self.spec.clone();
+        let mut keep = Vec::new();
+        for (i, t) in self.spec.target.iter().enumerate() {
+            let Some(w) = &t.when else {
+                keep.push(true);
+                continue;
+            };
+            let item = format!("target {}", build::target_name(&self.spec, i));
+            let e = s.scalar_expr(&self.source, w, &item)?;
+            let v = s.tape(&[e]).eval1(&values);
+            if v.is_nan() {
+                return Err(self
+                    .source
+                    .error(w, &item, format!("`when` is NaN ({})", w.get_ref()))
+                    .into());
+            }
+            keep.push(v > 0.0);
+        }
+        let mut it = keep.into_iter();
+        spec.target.retain(|_| it.next().unwrap_or(true));
+        Ok(Some(spec))
     }
 
     /// The derived conditions and the declaration, as text for an audit.

@@ -231,6 +231,11 @@ pub struct TargetSpec {
     /// Size of a residual that matters (default 1).
     #[serde(default)]
     pub scale: Option<f64>,
+    /// An expression of the settings: the target applies only where it is
+    /// positive (a circular arrival orbit is two conditions, `A = B = 0`, an
+    /// elliptic one with a free orientation is `e = e_f` and the final cutoff).
+    #[serde(default)]
+    pub when: Option<Text>,
 }
 
 /// A reported figure: an expression at the end of an arc.
