@@ -1,9 +1,10 @@
 //! The `veubeke-transfer` mission (de Veubeke 1966, model `polar_veubeke`):
 //! burn-coast-burn from the circular orbit r = 1 to r = 1.5, a = 0.1, c = 0.5,
-//! open time and angle.
+//! open time and angle, the coast by the closed-form `kepler_polar` flow.
 //!
-//! 1. It converges from the file's guesses (derived from the impulsive Hohmann
-//!    transfer) to scaled residuals below 1e-10; the final orbit is circular at
+//! 1. It converges from the initial values (5.1)-(5.12) of the file's guesses
+//!    of f(a), psi(a) (derived from the impulsive Hohmann transfer) to scaled
+//!    residuals below 1e-10; the final orbit is circular at
 //!    r = 1.5 (z = 1/sqrt(1.5), e = 0); the characteristic velocity is at least
 //!    the impulsive Hohmann Delta v (no finite-thrust transfer does better) and
 //!    within 0.5 % of it; the relight is near the apocenter.
@@ -23,6 +24,12 @@
 //! 6. The same transfer in orbital parameters (`orbital_veubeke`, coast as the
 //!    closed-form junction (3.12), (3.17)) converges from the mapped polar
 //!    solution to the same figures and mapped costates (1e-8).
+//! 7. The coast arc kind: the mapped coast equals the integrated one (1e-10),
+//!    its Jacobian equals central differences, and at H = 0 it is the transfer
+//!    of variables of section 3.
+//! 8. Elliptic departure and elliptic arrival orbits converge from the same
+//!    guesses; the start is on the departure orbit with the multipliers of
+//!    (5.8)-(5.12) (lambda(a) = 1, relight signal and H zero).
 
 use costate_models::missions;
 use costate_models::registry::find;
@@ -211,7 +218,8 @@ fn the_coast_is_a_transfer_of_variables() {
     println!("coast by transfer of variables vs integrated: {worst:.1e}");
     assert!(worst < 1e-10, "{worst:e}");
     let (kind, sigma, th_r) = costate_models::coast::relight_angle(&yc).unwrap();
-    let th_sol = o.figure("theta_relight").unwrap();
+    // the figure is the angle travelled from the departure
+    let th_sol = o.figure("theta_relight").unwrap() + o.figure("theta_departure").unwrap();
     println!("relight {kind:?}, sigma = {sigma}, theta_r = {th_r} (solution {th_sol})");
     // (3.12)-(3.17) at the cutoff predict the relight the shooting found.
     assert_eq!(kind, costate_models::coast::Relight::Asymmetric);
@@ -244,14 +252,20 @@ fn the_orbital_parameter_form_converges_to_the_polar_solution() {
     p[pm.param_slot("c").unwrap()] = C;
     p[pm.param_slot("xi").unwrap()] = 1.0;
     let start = &traj.arcs[0].start;
+    // The fixture departs at theta = 0; the problem is invariant under
+    // rotation, which leaves the polar multipliers unchanged.
+    let mut y0 = start.y.clone();
+    y0[1] -= o.figure("theta_departure").unwrap();
     let x = ModelPoint {
         t: start.t,
-        y: start.y.clone(),
+        y: y0,
         p,
     };
     let img = transform::map(pm, om, &x).unwrap();
-    // polar scaling lam_mu(tf) = -1 is M(Phi_f) = mu_f / c; the fixture's is M(Phi_f) = 1
-    let scale = C / o.figure("mu_f").unwrap();
+    // the mission's scaling is lambda(a) = 1 (5.9); the fixture's is M(Phi_f) =
+    // -mu lam_mu / c = 1 at the end
+    let end = traj.last();
+    let scale = C / (-end.y[4] * end.y[9]);
     let names = ["lam_t0", "cap_lam_theta0", "lam_z0", "lam_a0", "lam_b0"];
     let mapped: Vec<f64> = (5..10).map(|i| img.y[i] * scale).collect();
     let mut guess: Vec<(String, f64)> = names
@@ -487,4 +501,68 @@ fn the_closed_form_coast_at_h_zero_is_the_transfer_of_variables() {
     escape[3] = 2.0; // u_theta above escape speed
     let e = KEPLER_POLAR.map_polar(&escape, 1.0, &mut out, None);
     assert!(e.is_err_and(|m| m.contains("ellipses only")));
+}
+
+/// The departure point of a solve and its Hamiltonian.
+fn departure(m: &missions::Mission, z: &[f64]) -> (Vec<f64>, f64) {
+    let plan = m.mission.plan().unwrap();
+    let traj = plan
+        .system(PartialsMode::Integrated)
+        .problem
+        .shoot(z, false)
+        .unwrap();
+    let pm = find("polar_veubeke").unwrap();
+    let mut p = vec![0.0; pm.n_params()];
+    let setting = |n: &str| m.parameters().iter().find(|q| q.name == n).unwrap().value;
+    p[pm.param_slot("a").unwrap()] = setting("a");
+    p[pm.param_slot("c").unwrap()] = setting("c");
+    p[pm.param_slot("xi").unwrap()] = 1.0;
+    let y = traj.arcs[0].start.y.clone();
+    let h = pm.hamiltonian(0.0, &y, &p);
+    (y, h)
+}
+
+/// Item 8: from an elliptic departure orbit (apocenter 1.2, pericenter 1)
+/// to the circular r = 1.5, and from the circular r = 1 to an arrival of
+/// z = 1/sqrt(1.5), e = 0.1 (the final cutoff then a target): both converge
+/// from the file's guesses to scaled residuals below 1e-10 with the arrival
+/// orbit reached, the departure on its orbit at the solved true anomaly, and
+/// the section-5 multipliers: lambda(a) = 1 (5.9), psi(a) = psi_a, the relight
+/// signal and H zero at departure.
+#[test]
+fn elliptic_departure_and_arrival_converge_from_the_section_5_initial_values() {
+    for (alpha, beta, ef) in [(1.2, 1.0, 0.0), (1.0, 1.0, 0.1), (1.1, 1.0, 0.1)] {
+        let mut m = missions::load("veubeke-transfer").unwrap();
+        m.set("alpha", alpha).unwrap();
+        m.set("beta", beta).unwrap();
+        m.set("ef", ef).unwrap();
+        let sol = m.solve_full().unwrap();
+        let o = &sol.outcome;
+        let case = format!("alpha = {alpha}, beta = {beta}, ef = {ef}");
+        assert!(o.converged, "{case}: {:?}\n{}", o.error, o.report);
+        assert!(o.residual_norm < 1e-10, "{case}: {}", o.residual_norm);
+        let f = |n: &str| o.figure(n).unwrap();
+        println!(
+            "{case}: phi_total = {:.10}, f(a) = {:.6}, psi(a) = {:.6}, {} iterations",
+            f("phi_total"),
+            f("theta_departure"),
+            f("psi_departure"),
+            o.iterations
+        );
+        assert!((f("z_f") - 1.0 / 1.5f64.sqrt()).abs() < 1e-10, "{case}");
+        assert!((f("e_f") - ef).abs() < 1e-10, "{case}: {}", f("e_f"));
+        assert!(f("relight_f").abs() < 1e-10, "{case}");
+        let (y, h) = departure(&m, &sol.z);
+        let (r, fa) = (y[0], y[1]);
+        // on the departure orbit: r = p / (1 + e cos f) (5.1), (5.2)
+        let (e0, p0) = ((alpha - beta) / (alpha + beta), 2.0 * alpha * beta / (alpha + beta));
+        assert!((r - p0 / (1.0 + e0 * fa.cos())).abs() < 1e-12, "{case}: r = {r}");
+        let lam = y[7].hypot(y[8]);
+        assert!((lam - 1.0).abs() < 1e-12, "{case}: lambda(a) = {lam}");
+        assert!((y[7].atan2(y[8]) - f("psi_departure")).abs() < 1e-12);
+        assert!((lam + y[4] * y[9] / C).abs() < 1e-12, "{case}: relight signal at departure");
+        assert!(h.abs() < 1e-10, "{case}: H(a) = {h}");
+        // a faster or slower departure costs: the burn is not degenerate
+        assert!(f("phi_cutoff") > 0.01 && f("phi_cutoff") < f("phi_total"));
+    }
 }
