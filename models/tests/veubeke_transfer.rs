@@ -566,3 +566,34 @@ fn elliptic_departure_and_arrival_converge_from_the_section_5_initial_values() {
         assert!(f("phi_cutoff") > 0.01 && f("phi_cutoff") < f("phi_total"));
     }
 }
+
+/// Mistakes in a flow arc or a `when` are reported errors naming the arc or
+/// the target, never panics.
+#[test]
+fn flow_and_when_mistakes_are_clear_errors() {
+    let text = missions::SHIPPED
+        .iter()
+        .find(|(n, _)| *n == "veubeke-transfer")
+        .unwrap()
+        .1;
+    let err = |from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        let edited = text.replacen(from, to, 1);
+        match missions::Mission::from_toml("edited.toml", &edited) {
+            Ok(_) => panic!("`{to}` was accepted"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let coast = "params = { a = \"a\", c = \"c\", xi = \"0\" }\nflow = \"kepler_polar\"";
+    let e = err(coast, "params = { a = \"a\", c = \"c\", xi = \"0\" }\nflow = \"kepler\"");
+    assert!(e.contains("no registered flow `kepler`") && e.contains("arc coast"), "{e}");
+    let e = err(coast, "params = { a = \"a\", c = \"c\", xi = \"1\" }\nflow = \"kepler_polar\"");
+    assert!(e.contains("needs xi = 0") && e.contains("arc coast"), "{e}");
+    let e = err(
+        "flow = \"kepler_polar\"\nend = { at = \"t2\" }",
+        "flow = \"kepler_polar\"\nend = { event = \"lam_ur\", max = \"100\" }",
+    );
+    assert!(e.contains("not on an event"), "{e}");
+    let e = err("when = \"1e-12 - ef\" }", "when = \"1e-12 - nonsense\" }");
+    assert!(e.contains("circular_a"), "{e}");
+}
