@@ -6,7 +6,8 @@ use std::sync::Arc;
 use costate_runtime::integrate::{Direction, Options};
 use costate_runtime::newton::Unknown;
 use costate_runtime::shooting::{
-    self, Condition, End, Flow, Junction, PartialsMode, Point, Problem, Select, ShootingSystem, Surface,
+    self, Condition, End, Flow, Junction, PartialsMode, Point, Problem, Select, ShootingSystem,
+    Surface,
 };
 use costate_runtime::Model;
 

@@ -253,7 +253,7 @@ impl Flow for KeplerPolar {
             .position(|q| q.name == "xi")
             .and_then(|i| p.get(i));
         match xi {
-            Some(&v) if v == 0.0 => Ok(()),
+            Some(0.0) => Ok(()),
             Some(&v) => Err(format!(
                 "the kepler_polar flow is a coast: it needs xi = 0, not {v}"
             )),

@@ -401,7 +401,10 @@ fn the_closed_form_coast_is_exact_and_its_partials_are_central_differences() {
     // more than one, with costates that make H != 0
     let cases = [
         ([1.05, 0.9, 0.08, 1.02, 1.2, 2.1, 0.3, -0.4, 2.5, -1.3], 3.1),
-        ([1.0, -0.4, 0.3, 1.25, 1.0, 0.7, -0.2, 0.9, -1.1, -0.6], 40.0),
+        (
+            [1.0, -0.4, 0.3, 1.25, 1.0, 0.7, -0.2, 0.9, -1.1, -0.6],
+            40.0,
+        ),
     ];
     for (y0, tau) in cases {
         check_kepler_polar(&p, y0, tau);
@@ -555,12 +558,21 @@ fn elliptic_departure_and_arrival_converge_from_the_section_5_initial_values() {
         let (y, h) = departure(&m, &sol.z);
         let (r, fa) = (y[0], y[1]);
         // on the departure orbit: r = p / (1 + e cos f) (5.1), (5.2)
-        let (e0, p0) = ((alpha - beta) / (alpha + beta), 2.0 * alpha * beta / (alpha + beta));
-        assert!((r - p0 / (1.0 + e0 * fa.cos())).abs() < 1e-12, "{case}: r = {r}");
+        let (e0, p0) = (
+            (alpha - beta) / (alpha + beta),
+            2.0 * alpha * beta / (alpha + beta),
+        );
+        assert!(
+            (r - p0 / (1.0 + e0 * fa.cos())).abs() < 1e-12,
+            "{case}: r = {r}"
+        );
         let lam = y[7].hypot(y[8]);
         assert!((lam - 1.0).abs() < 1e-12, "{case}: lambda(a) = {lam}");
         assert!((y[7].atan2(y[8]) - f("psi_departure")).abs() < 1e-12);
-        assert!((lam + y[4] * y[9] / C).abs() < 1e-12, "{case}: relight signal at departure");
+        assert!(
+            (lam + y[4] * y[9] / C).abs() < 1e-12,
+            "{case}: relight signal at departure"
+        );
         assert!(h.abs() < 1e-10, "{case}: H(a) = {h}");
         // a faster or slower departure costs: the burn is not degenerate
         assert!(f("phi_cutoff") > 0.01 && f("phi_cutoff") < f("phi_total"));
@@ -585,9 +597,18 @@ fn flow_and_when_mistakes_are_clear_errors() {
         }
     };
     let coast = "params = { a = \"a\", c = \"c\", xi = \"0\" }\nflow = \"kepler_polar\"";
-    let e = err(coast, "params = { a = \"a\", c = \"c\", xi = \"0\" }\nflow = \"kepler\"");
-    assert!(e.contains("no registered flow `kepler`") && e.contains("arc coast"), "{e}");
-    let e = err(coast, "params = { a = \"a\", c = \"c\", xi = \"1\" }\nflow = \"kepler_polar\"");
+    let e = err(
+        coast,
+        "params = { a = \"a\", c = \"c\", xi = \"0\" }\nflow = \"kepler\"",
+    );
+    assert!(
+        e.contains("no registered flow `kepler`") && e.contains("arc coast"),
+        "{e}"
+    );
+    let e = err(
+        coast,
+        "params = { a = \"a\", c = \"c\", xi = \"1\" }\nflow = \"kepler_polar\"",
+    );
     assert!(e.contains("needs xi = 0") && e.contains("arc coast"), "{e}");
     let e = err(
         "flow = \"kepler_polar\"\nend = { at = \"t2\" }",
