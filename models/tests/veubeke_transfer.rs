@@ -618,3 +618,49 @@ fn flow_and_when_mistakes_are_clear_errors() {
     let e = err("when = \"1e-12 - ef\" }", "when = \"1e-12 - nonsense\" }");
     assert!(e.contains("circular_a"), "{e}");
 }
+
+/// (5.13) on the circular departure orbit: the osculating true anomaly just
+/// after the thrust starts is `tan f = tan(psi)/2`, with `f` of the sign of
+/// `sin psi` (the paper prints the opposite sign rule; the mission file
+/// documents it). Here `psi(a) < 0`, and the first burn, integrated for 1e-6
+/// from the solution's departure, gives `-pi < f < 0`.
+#[test]
+fn the_true_anomaly_at_a_circular_departure_follows_5_13() {
+    use costate_runtime::integrate::Options;
+    use costate_runtime::shooting::{Arc, End, Problem};
+    let m = missions::load("veubeke-transfer").unwrap();
+    let sol = m.solve_full().unwrap();
+    let (y0, _) = departure(&m, &sol.z);
+    let psi = y0[7].atan2(y0[8]);
+    assert!(psi < 0.0, "{psi}");
+    let pm = find("polar_veubeke").unwrap();
+    let mut p = vec![0.0; pm.n_params()];
+    p[pm.param_slot("a").unwrap()] = A;
+    p[pm.param_slot("c").unwrap()] = C;
+    p[pm.param_slot("xi").unwrap()] = 1.0;
+    let init: costate_runtime::shooting::InitialState<'_> =
+        Box::new(move |_z: &[f64], y: &mut [f64], _d: Option<&mut [f64]>| y.copy_from_slice(&y0));
+    let prob = Problem::single(
+        0.0,
+        init,
+        Arc::new(pm, p, End::At(1e-6)),
+        0,
+        Options::new(1e-13, 1e-15),
+    );
+    let y: [f64; 10] = prob
+        .shoot(&[], false)
+        .unwrap()
+        .last()
+        .y
+        .as_slice()
+        .try_into()
+        .unwrap();
+    let o = costate_models::coast::Orbit::of(&y).unwrap();
+    let f = y[1] - o.pericenter();
+    let f =
+        (f + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI;
+    let expected = psi.sin().atan2(2.0 * psi.cos());
+    println!("f just after departure {f:.8}, (5.13) {expected:.8}, psi(a) = {psi:.8}");
+    assert!(f < 0.0 && f > -std::f64::consts::PI);
+    assert!((f - expected).abs() < 1e-4, "{f} vs {expected}");
+}
