@@ -16,6 +16,10 @@
 //! initial values (see [`build`] for the equations), each with its exact
 //! gradient from the codegen graph. `costate audit --mission NAME` prints them.
 //!
+//! An arc is integrated, or mapped by a closed-form flow that the model side
+//! registers ([`Mission::from_toml_with_flows`], `flow = "NAME"` on the arc;
+//! `docs/missions.md`, arc kinds).
+//!
 //! Modules, in the order data flows through them: [`spec`] (the declaration)
 //! and [`ordered`], [`settings`], [`scope`] (names to graph symbols),
 //! [`tape`] (compiled expressions), [`point`] (conditions, events and

@@ -18,7 +18,8 @@
 //!    holds along both burns, evaluated through the declared map
 //!    (`costate_models::transform`) with `s = lambda - M` (4.14).
 //! 5. The coast of the solution by the orbital transfer of variables
-//!    (`costate_models::coast`) equals the integrated coast (1e-10), and the
+//!    (`costate_models::coast`) equals the shot's coast (the `kepler_polar`
+//!    flow, itself equal to the integrated coast, item 7) to 1e-10, and the
 //!    relight test (3.12)-(3.17) at its cutoff predicts the relight angle the
 //!    shooting found (asymmetric relight, 1e-8).
 //! 6. The same transfer in orbital parameters (`orbital_veubeke`, coast as the
@@ -215,7 +216,7 @@ fn the_coast_is_a_transfer_of_variables() {
     for (a, b) in y2.iter().zip(&yr) {
         worst = worst.max((a - b).abs() / (1.0 + b.abs()));
     }
-    println!("coast by transfer of variables vs integrated: {worst:.1e}");
+    println!("coast by transfer of variables vs the shot's coast: {worst:.1e}");
     assert!(worst < 1e-10, "{worst:e}");
     let (kind, sigma, th_r) = costate_models::coast::relight_angle(&yc).unwrap();
     // the figure is the angle travelled from the departure
