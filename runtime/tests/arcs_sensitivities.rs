@@ -529,3 +529,110 @@ fn sensitivities_under_error_control() {
     assert!(steps > state_only, "{steps} vs {state_only}");
     assert_matches_differences(&controlled, &z, 1e-5);
 }
+
+/// A [`Flow`] that is the model's own integration (its Jacobian the
+/// integrated state transition matrix): the shooting's handling of a mapped
+/// arc (`S(t1) = Phi S(t0)`, the end time through `F dt`, junctions after it)
+/// must then give the integrated arc's boundaries and sensitivities.
+struct IntegratedFlow(&'static PolarMassHand);
+
+impl costate_runtime::shooting::Flow for IntegratedFlow {
+    fn name(&self) -> &str {
+        "integrated"
+    }
+    fn check(&self, _model: &dyn Model, _p: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+    fn map(
+        &self,
+        t0: f64,
+        y0: &[f64],
+        t1: f64,
+        p: &[f64],
+        y1: &mut [f64],
+        jac: Option<&mut [f64]>,
+    ) -> Result<(), String> {
+        let n = y0.len();
+        let init: costate_runtime::shooting::InitialState<'_> =
+            Box::new(move |z: &[f64], y: &mut [f64], d: Option<&mut [f64]>| {
+                y.copy_from_slice(z);
+                if let Some(d) = d {
+                    for i in 0..n {
+                        d[i * n + i] = 1.0;
+                    }
+                }
+            });
+        let prob = Problem::single(
+            t0,
+            init,
+            Arc::new(self.0, p.to_vec(), End::At(t1)),
+            n,
+            options(),
+        );
+        let traj = prob.shoot(y0, jac.is_some()).map_err(|e| e.to_string())?;
+        y1.copy_from_slice(&traj.last().y);
+        if let Some(j) = jac {
+            j.copy_from_slice(&traj.last().dy);
+        }
+        Ok(())
+    }
+}
+
+static PM_STATIC: PolarMassHand = PolarMassHand;
+static INTEGRATED: IntegratedFlow = IntegratedFlow(&PM_STATIC);
+
+#[test]
+fn arcs_mapped_by_a_flow() {
+    let build = |mapped: bool| {
+        let mut problem = Problem::single(
+            0.0,
+            initial(),
+            Arc::new(&PM, THRUST.to_vec(), End::Unknown(4)),
+            6,
+            options(),
+        );
+        let mut coast = Arc::new(&PM, vec![1.0, 0.05, 0.02], End::Unknown(5));
+        if mapped {
+            coast = coast.with_flow(&INTEGRATED);
+        }
+        problem.arcs.push(coast);
+        problem
+            .arcs
+            .push(Arc::new(&PM, THRUST.to_vec(), End::At(3.5)));
+        problem.junctions.push(Box::new(Select::identity(10)));
+        problem.junctions.push(Box::new(Select::identity(10)));
+        problem
+    };
+    let z = [-1.0, 0.5, 1.2, 0.1, 1.4, 2.6];
+    let (mapped, integrated) = (build(true), build(false));
+    let (tm, ti) = (
+        mapped.shoot(&z, true).unwrap(),
+        integrated.shoot(&z, true).unwrap(),
+    );
+    assert_eq!(tm.arcs[1].steps, 0);
+    for a in 0..3 {
+        for (bm, bi) in [
+            (&tm.arcs[a].start, &ti.arcs[a].start),
+            (&tm.arcs[a].end, &ti.arcs[a].end),
+        ] {
+            for (x, y) in bm.y.iter().zip(&bi.y).chain(bm.dy.iter().zip(&bi.dy)) {
+                assert!(
+                    (x - y).abs() < 1e-9 * (1.0 + y.abs()),
+                    "arc {a}: {x} vs {y}"
+                );
+            }
+        }
+    }
+    assert_matches_differences(&mapped, &z, 1e-5);
+    // A mapped arc ends at a time.
+    let mut bad = build(true);
+    bad.arcs[1].end = End::Event {
+        surface: Surface::Function(0),
+        direction: Direction::Either,
+        t_max: 10.0,
+    };
+    assert!(matches!(
+        bad.shoot(&z, false),
+        Err(costate_runtime::shooting::ShootingError::Setup(m)) if m.contains("not on an event")
+    ));
+}
