@@ -12,7 +12,9 @@
 //! constants, rebuilding the polar variables with (4.6), (4.7) and the inverse of
 //! (1.4)-(1.7), and the time with Kepler's equation (the paper leaves the time
 //! open; it is computed here so that the result is a complete polar point).
-//! [`relight_angle`] is the relight test (3.8)-(3.17).
+//! [`relight_angle`] is the relight test (3.8)-(3.17). The mission layer's
+//! mapped coast (`crate::kepler_flow`) is exact also off `H = 0` and agrees
+//! with [`coast_to`] at `H = 0`.
 //!
 //! # Deviations from the paper
 //!
