@@ -16,6 +16,10 @@
 //! initial values (see [`build`] for the equations), each with its exact
 //! gradient from the codegen graph. `costate audit --mission NAME` prints them.
 //!
+//! An arc is integrated, or mapped by a closed-form flow that the model side
+//! registers ([`Mission::from_toml_with_flows`], `flow = "NAME"` on the arc;
+//! `docs/missions.md`, arc kinds).
+//!
 //! Modules, in the order data flows through them: [`spec`] (the declaration)
 //! and [`ordered`], [`settings`], [`scope`] (names to graph symbols),
 //! [`tape`] (compiled expressions), [`point`] (conditions, events and
@@ -46,7 +50,7 @@ pub mod spec;
 pub mod table;
 pub mod tape;
 
-pub use build::Registry;
+pub use build::{FlowRegistry, Registry};
 pub use error::{Errors, MissionError};
 pub use outcome::{Outcome, PathStep};
 pub use plan::Plan;
@@ -55,6 +59,7 @@ pub use solve::SolveOptions;
 pub use spec::MissionSpec;
 pub use table::Table;
 
+use costate_runtime::shooting::Flow;
 use costate_runtime::Model;
 
 use build::Builder;
@@ -67,6 +72,8 @@ pub struct Mission {
     pub source: Source,
     /// The model of each arc.
     pub models: Vec<&'static dyn Model>,
+    /// The closed-form flow of each arc that names one.
+    pub flows: Vec<Option<&'static dyn Flow>>,
     pub settings: Settings,
 }
 
@@ -82,8 +89,18 @@ impl std::fmt::Debug for Mission {
 impl Mission {
     /// Reads a mission file's text (`file` names it in messages) and resolves it.
     pub fn from_toml(file: &str, text: &str, registry: Registry<'_>) -> Result<Mission, Errors> {
+        Mission::from_toml_with_flows(file, text, registry, &|_| None)
+    }
+
+    /// [`Mission::from_toml`] with the closed-form arc flows arcs may name.
+    pub fn from_toml_with_flows(
+        file: &str,
+        text: &str,
+        registry: Registry<'_>,
+        flows: FlowRegistry<'_>,
+    ) -> Result<Mission, Errors> {
         let spec = MissionSpec::from_toml(file, text)?;
-        Mission::load(spec, Source::new(file, text), registry)
+        Mission::load_with_flows(spec, Source::new(file, text), registry, flows)
     }
 
     /// Resolves a declaration: models, settings, and a trial build with the
@@ -92,6 +109,16 @@ impl Mission {
         spec: MissionSpec,
         source: Source,
         registry: Registry<'_>,
+    ) -> Result<Mission, Errors> {
+        Mission::load_with_flows(spec, source, registry, &|_| None)
+    }
+
+    /// [`Mission::load`] with the closed-form arc flows arcs may name.
+    pub fn load_with_flows(
+        spec: MissionSpec,
+        source: Source,
+        registry: Registry<'_>,
+        flow_registry: FlowRegistry<'_>,
     ) -> Result<Mission, Errors> {
         let mut errors = Errors::default();
         let mut source = source;
@@ -142,6 +169,24 @@ impl Mission {
                         scope::short(a.model.get_ref())
                     ),
                 )),
+            }
+        }
+        let mut flows = Vec::new();
+        for a in &spec.arc {
+            let Some(f) = &a.flow else {
+                flows.push(None);
+                continue;
+            };
+            match flow_registry(f.get_ref()) {
+                Some(flow) => flows.push(Some(flow)),
+                None => {
+                    flows.push(None);
+                    errors.push(source.error(
+                        f,
+                        &format!("arc {}", a.name.get_ref()),
+                        format!("no registered flow `{}`", scope::short(f.get_ref())),
+                    ))
+                }
             }
         }
         let mut settings = Settings::default();
@@ -231,6 +276,7 @@ impl Mission {
             spec,
             source,
             models,
+            flows,
             settings,
         };
         mission
@@ -283,13 +329,55 @@ impl Mission {
         // calls grow the stack only when less than half of it is left, so
         // inside this call none of them maps a new one.
         costate_codegen::model::deep::with_deep_stack(|| {
-            let mut b = Builder::new(&self.spec, &self.source, &self.models, &self.settings);
+            let active = self.active_targets()?;
+            let spec = active.as_ref().unwrap_or(&self.spec);
+            let mut b = Builder::new(
+                spec,
+                &self.source,
+                &self.models,
+                &self.flows,
+                &self.settings,
+            );
             let plan = build::build(&mut b);
             match plan {
                 Some(p) if b.errors.is_empty() => Ok(p),
                 _ => Err(b.errors),
             }
         })
+    }
+
+    /// The declaration without the targets whose `when` is not positive with
+    /// the current settings (`None`: every target applies).
+    fn active_targets(&self) -> Result<Option<MissionSpec>, Errors> {
+        if self.spec.target.iter().all(|t| t.when.is_none()) {
+            return Ok(None);
+        }
+        let mut s = Scope::new("the settings");
+        for name in self.settings.names() {
+            s.scalar(name, costate_codegen::SymKind::Param);
+        }
+        let values = self.settings.values();
+        let mut spec = self.spec.clone();
+        let mut keep = Vec::new();
+        for (i, t) in self.spec.target.iter().enumerate() {
+            let Some(w) = &t.when else {
+                keep.push(true);
+                continue;
+            };
+            let item = format!("target {}", build::target_name(&self.spec, i));
+            let e = s.scalar_expr(&self.source, w, &item)?;
+            let v = s.tape(&[e]).eval1(&values);
+            if v.is_nan() {
+                return Err(self
+                    .source
+                    .error(w, &item, format!("`when` is NaN ({})", w.get_ref()))
+                    .into());
+            }
+            keep.push(v > 0.0);
+        }
+        let mut it = keep.into_iter();
+        spec.target.retain(|_| it.next().unwrap_or(true));
+        Ok(Some(spec))
     }
 
     /// The derived conditions and the declaration, as text for an audit.
@@ -318,8 +406,11 @@ impl Mission {
                 ),
                 _ => String::new(),
             };
+            let flow = self.flows[i].map_or(String::new(), |f| {
+                format!(", closed-form flow {}", f.name())
+            });
             s += &format!(
-                "  {}. {} (model {}), {end}\n",
+                "  {}. {} (model {}{flow}), {end}\n",
                 i + 1,
                 a.name.get_ref(),
                 self.models[i].name()
