@@ -61,9 +61,7 @@ H(tf) = 1 (C = -1) for the free final time, which fixes the same scale.
 Guesses: psi, psi_dot, beta, beta_dot are the unconstrained-attitude optimum (appendix C), i.e.
 the unlimited twin's solution ({origin}); lam_dot from the corrected (C9) with lambda = 1,
 t3 = t2 + acos(lambda-hat . f)_t2 / omega_m, t1 = t2 - (t3 - t2)/10, sigma_mag from (C11), with
-the sign that turns f toward lambda-hat (on the -n side). The interplanetary guesses are these
-formulas for omega_m = 4 deg/s: the direct solve at 1.6 deg/s does not converge from them, and
-the declared continuation in omega_max from 4 deg/s does (one step)."""
+the sign that turns f toward lambda-hat (on the -n side), all at the mission's omega_m = 1.6 deg/s."""
 
 SUN = dict(name="sun-synchronous", t0=156.00, t_seco=252.80, t_dep=706.54, t2=267.80, payload=800.0,
            bo=936.3979909828258, c9=True, w_guess=1.6,
@@ -71,7 +69,7 @@ SUN = dict(name="sun-synchronous", t0=156.00, t_seco=252.80, t_dep=706.54, t2=26
            lam0=36.915753896419645, lamdot_unl=-0.0025271140271036652, theta0=0.31865785602063207, a_t2=0.00878926863244611, lam_t2=27.169727098245193,
            origin="continuation of the unlimited twin in the inclination from 31.5 deg (the plane of the start state) to 99.9 deg, then the calibrated burnout mass")
 INT = dict(name="interplanetary", t0=155.27, t_seco=256.32, t_dep=710.06, t2=405.86, payload=227.0,
-           bo=1272.2407546385818, c9=True, w_guess=4.0,
+           bo=1272.2407546385818, c9=True, w_guess=1.6,
            psi=0.12160436950376594, psid=0.00023315265743062996, beta=-0.37874052923407364, betad=-0.00038596112420481704,
            lam0=9.841631938252998, lamdot_unl=-0.0005103117878249739, theta0=0.8630220865531009, a_t2=0.012330634996970265, lam_t2=9.489848797453153,
            origin="continuation of the unlimited twin with the asymptote free (declination -26.9 deg, right ascension 186.2 deg), then the right ascension to 190.5 deg with the declination free, then the declination to -45 deg, then the calibrated burnout mass")
@@ -317,7 +315,9 @@ def gen(M, limited, sun):
     w('atol = "ATOL"')
     w('')
     w('[newton]')
-    w('max_iterations = 60')
+    # 44 and 55 iterations from the appendix-C guesses (the linear tail of the degenerate
+    # lambda-hat . f = 1 row, docs/launch.md); the limit leaves room for rounding paths.
+    w('max_iterations = 80')
     w('max_step = 1.0')
     txt = "\n".join(o) + "\n"
     txt = txt.replace("A_T0", A_T0).replace("RTOL", RT).replace("ATOL", AT)
