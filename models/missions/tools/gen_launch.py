@@ -318,7 +318,10 @@ def gen(M, limited, sun):
     # 44 and 55 iterations from the appendix-C guesses (the linear tail of the degenerate
     # lambda-hat . f = 1 row, docs/launch.md); the limit leaves room for rounding paths.
     w('max_iterations = 80')
-    w('max_step = 1.0')
+    # Trust bound on the scaled step: 2 instead of 1 takes the interplanetary solve from 55 to
+    # 44 iterations (sun-synchronous 44 -> 42); both converge from all 18 perturbed guesses
+    # (t3 +-2 s, sigma_mag +-20 %, psi +-0.02) with 1, 2 and no bound (docs/launch.md).
+    w('max_step = 2.0')
     txt = "\n".join(o) + "\n"
     txt = txt.replace("A_T0", A_T0).replace("RTOL", RT).replace("ATOL", AT)
     if limited:

@@ -1,0 +1,223 @@
+# The checks behind docs/launch.md's "Why the losses and arc lengths differ" table: each
+# candidate cause of the swapped rate-limit losses and regular-arc lengths, solved by
+# continuation from the shipped solution, with the Centaur burnout mass recalibrated
+# (tf = t_dep) at every point, so that the losses are the calibrated ones.
+#   cargo build --release -p costate-models --bin costate
+#   python3 models/missions/tools/launch_checks.py [table|lofted|extremals] [COSTATE_BINARY]
+# (default binary target/release/costate; with CARGO_TARGET_DIR set, pass the path).
+import itertools, json, math, subprocess, sys
+
+MODE = sys.argv[1] if len(sys.argv) > 1 else "table"
+BIN = sys.argv[2] if len(sys.argv) > 2 else "target/release/costate"
+TDEP = {"sun-synchronous": 706.54, "interplanetary": 710.06}
+T0 = {"sun-synchronous": 156.00, "interplanetary": 155.27}
+W_EARTH = 7.2921159e-5  # rad/s
+R_E = 6378.165
+
+
+class V(list):
+    def __add__(a, b): return V(x + y for x, y in zip(a, b))
+    def __sub__(a, b): return V(x - y for x, y in zip(a, b))
+    def __mul__(a, k): return V(x * k for x in a)
+    __rmul__ = __mul__
+    def __truediv__(a, k): return V(x / k for x in a)
+    def __matmul__(a, b): return sum(x * y for x, y in zip(a, b))
+
+
+def cross(a, b): return V([a[1]*b[2] - a[2]*b[1], a[2]*b[0] - a[0]*b[2], a[0]*b[1] - a[1]*b[0]])
+def norm(a): return math.sqrt(a @ a)
+
+
+R0 = V([5679.788, 143.492, 3050.539]); V0 = V([1.3720, 2.5696, -0.0569])  # the sheet's 4.3 state
+
+
+def solve(m, sets, extra=()):
+    args = [BIN, "solve", m, "--json", "--no-continuation"]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v!r}"]
+    p = subprocess.run(args + list(extra), capture_output=True, text=True)
+    try:
+        return json.loads(p.stdout)
+    except ValueError:
+        return {"converged": False}
+
+
+def params(m):
+    d = {}
+    for line in subprocess.run([BIN, "solve", m, "--list-parameters"], capture_output=True, text=True).stdout.splitlines():
+        f = line.split()
+        try:
+            d[f[0]] = float(f[1])
+        except (IndexError, ValueError):
+            pass
+    return d
+
+
+def carry(sol, sets):
+    """The next solve's settings: `sets` with the guesses at `sol`'s unknowns."""
+    s = dict(sets)
+    s.update({k: v for k, v in sol["unknowns"].items() if not k.startswith("nu_")})
+    # Exactly at a root the lambda-hat . f = 1 row has a zero gradient (a maximum,
+    # docs/launch.md), and Newton's first step fails: start slightly before t3.
+    if "t3" in s:
+        s["t3"] -= 0.05 * (s["t3"] - s["t2"])
+    return s
+
+
+def cont(m, cur, target, steps=4):
+    """Continuation from the solved settings `cur` to `target`, linear, with step halving."""
+    b0 = {k: cur[k] for k in target}
+    sol, done, h = None, 0.0, 1.0 / steps
+    while done < 1 - 1e-12:
+        f = min(1.0, done + h)
+        trial = dict(cur)
+        trial.update({k: b0[k] + f * (target[k] - b0[k]) for k in target})
+        s = solve(m, trial)
+        if s.get("converged"):
+            cur, sol, done, h = carry(s, trial), s, f, min(1.5 * h, 0.5)
+        else:
+            h /= 2
+            if h < 1e-3:
+                return None, cur
+    return sol, cur
+
+
+def calibrate(m, cur):
+    """Secant on centaur_burnout_mass until the rate-limited tf = t_dep."""
+    r = solve(m, cur)
+    if not r.get("converged"):
+        return None, cur
+    b0, f0 = cur["centaur_burnout_mass"], r["figures"]["tf"] - TDEP[m]
+    b1 = b0 + 30.648 * f0
+    for _ in range(12):
+        s1 = carry(r, cur); s1["centaur_burnout_mass"] = b1
+        r1 = solve(m, s1)
+        if not r1.get("converged"):
+            return None, cur
+        f1 = r1["figures"]["tf"] - TDEP[m]
+        if abs(f1) < 1e-6:
+            return r1, carry(r1, s1)
+        b0, f0, b1, r, cur = b1, f1, b1 - f1 * (b1 - b0) / (f1 - f0), r1, carry(r1, s1)
+    return None, cur
+
+
+def jump(m, sets):
+    """The unlimited twin's attitude jump at t2 (deg), from the rate-limited settings."""
+    u = {k: v for k, v in sets.items() if k not in ("t1", "t3", "sigma_mag", "turn_seed")}
+    tw = solve(m + "-unlimited", u)
+    return tw["figures"]["theta0"] * 180 / math.pi if tw.get("converged") else float("nan")
+
+
+def row(case, m, sol, sets):
+    F = sol["figures"]
+    print("| %s | %s | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f |" % (
+        m, case, F["centaur_burnout_mass"], F["t3"], F["t2"] - F["t1"], F["regular_arc_duration"],
+        F["payload_unlimited"] - F["payload"], jump(m, sets)), flush=True)
+
+
+def case(m, name, target, steps=4):
+    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    sol, cur = cont(m, cur, target, steps)
+    if sol is not None:
+        sol, cur = calibrate(m, cur)
+    if sol is None:
+        print(f"| {m} | {name} | no convergence on the continuation path | | | | | |", flush=True)
+        return None
+    row(name, m, sol, cur)
+    return cur
+
+
+def rv(r, v): return {"r0x": r[0], "r0y": r[1], "r0z": r[2], "v0x": v[0], "v0y": v[1], "v0z": v[2]}
+
+
+def perturb(dgam=0.0, dv=0.0, dh=0.0):
+    """The sheet's state with its flight-path angle, speed or altitude changed (in its plane)."""
+    rh = R0 / norm(R0); hh = cross(R0, V0); hh = hh / norm(hh); th = cross(hh, rh)
+    g = math.asin(V0 @ rh / norm(V0)) + math.radians(dgam)
+    return R0 + rh * dh, (rh * math.sin(g) + th * math.cos(g)) * (norm(V0) + dv)
+
+
+# Sheet 4.3's pitch-over table: delta -> (h km, v_inertial km/s, gamma_inertial deg,
+# azimuth_inertial deg, downrange km).
+PITCHOVER = {3.25: (74.1, 2.875, 28.0, 105.9, 78), 3.5: (70.6, 2.914, 25.2, 106.1, 82),
+             3.75: (67.0, 2.950, 22.5, 106.2, 86), 4.0: (63.4, 2.984, 20.0, 106.2, 90)}
+
+
+def pitchover_state(d, t0):
+    h, v, g, az, dr = PITCHOVER[d]
+    lat0, a, A = math.radians(28.4705556), dr / R_E, math.radians(108)
+    lat = math.asin(math.sin(lat0) * math.cos(a) + math.cos(lat0) * math.sin(a) * math.cos(A))
+    lon = math.atan2(math.sin(A) * math.sin(a) * math.cos(lat0), math.cos(a) - math.sin(lat0) * math.sin(lat)) + W_EARTH * t0
+    rh = V([math.cos(lat) * math.cos(lon), math.cos(lat) * math.sin(lon), math.sin(lat)])
+    e = V([-math.sin(lon), math.cos(lon), 0]); n = cross(rh, e)
+    g, az = math.radians(g), math.radians(az)
+    return rh * (R_E + h), (rh * math.sin(g) + (e * math.sin(az) + n * math.cos(az)) * math.cos(g)) * v
+
+
+def table():
+    print("| mission | case | burnout (kg) | t3 (s) | t2 - t1 (s) | t3 - t2 (s) | loss (kg) | jump at t2 (deg) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for m in ("sun-synchronous", "interplanetary"):
+        case(m, "shipped", {})
+        if m == "interplanetary":
+            for nm, t in (("t0", T0[m]), ("injection", TDEP[m])):
+                case(m, f"right ascension from the launch meridian at {nm} (+{math.degrees(W_EARTH * t):.2f} deg)",
+                     {"ra_deg": 190.5 + math.degrees(W_EARTH * t)})
+        for nm, kw in (("gamma(t0) +5 deg", dict(dgam=5)), ("gamma(t0) -5 deg", dict(dgam=-5)),
+                       ("v(t0) +100 m/s", dict(dv=0.1)), ("v(t0) -100 m/s", dict(dv=-0.1)),
+                       ("h(t0) +10 km", dict(dh=10)), ("h(t0) -10 km", dict(dh=-10))):
+            case(m, nm, rv(*perturb(**kw)))
+        # The table's states are rebuilt from (h, v, gamma, azimuth, downrange), shifted by
+        # the rebuild's offset at 3.5 deg (under 1 km, 3 m/s) so that 3.5 deg is the sheet's.
+        r35, v35 = pitchover_state(3.5, T0[m])
+        for d in (3.25, 3.75, 4.0):
+            r, v = pitchover_state(d, T0[m])
+            case(m, f"sheet 4.3 pitch-over {d} deg", rv(r + (R0 - r35), v + (V0 - v35)))
+        rh = cross(R0, V0); rh = rh / norm(rh)
+        case(m, "n = h-hat(t0) (the start state's plane)", {"nx": rh[0], "ny": rh[1], "nz": rh[2]})
+        case(m, "sustainer 397.1 kN, 129.08 kg/s (sheet 2.1 alternative)", {"F_sust": 397138.0, "mdot_sust": 129.08})
+        case(m, "Centaur thrust and flow +2 %", {"F_cent": 133446.6 * 1.02, "mdot_cent": 30.648 * 1.02})
+        case(m, "panel, fairing, Atlas jettison masses -15 %", {"m_panels": 459.0, "m_fairing": 807.5, "m_atlas_jett": 3162.0})
+
+
+def lofted():
+    """Sun-synchronous: the start state's flight-path angle raised (|v|, r fixed), then
+    calibrated instead of the burnout mass, which stays at the sheet's 1800 kg."""
+    m = "sun-synchronous"
+    print("| mission | case | burnout (kg) | t3 (s) | t2 - t1 (s) | t3 - t2 (s) | loss (kg) | jump at t2 (deg) |")
+    print("|---|---|---|---|---|---|---|---|")
+    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    for dg in (5, 10, 15, 20, 25):
+        sol, cur = cont(m, cur, rv(*perturb(dgam=dg)), 3)
+        sol, cur = calibrate(m, cur)
+        row(f"gamma(t0) +{dg} deg", m, sol, cur)
+    sol, cur = cont(m, cur, rv(*perturb(dgam=21.0)) | {"centaur_burnout_mass": 1800.0}, 3)
+    g0, f0, g1 = 21.0, sol["figures"]["tf"] - TDEP[m], 21.5
+    for _ in range(12):
+        t = dict(cur); t.update(rv(*perturb(dgam=g1)))
+        s1 = solve(m, t); cur = carry(s1, t)
+        f1 = s1["figures"]["tf"] - TDEP[m]
+        if abs(f1) < 1e-7:
+            break
+        g0, f0, g1 = g1, f1, g1 - f1 * (g1 - g0) / (f1 - f0)
+    row(f"gamma(t0) +{g1:.3f} deg calibrated, burnout 1800 kg (sheet)", m, s1, cur)
+    print("start state:", {k: cur[k] for k in ("r0x", "r0y", "r0z", "v0x", "v0y", "v0z")})
+    print("unknowns:", {k: v for k, v in s1["unknowns"].items() if not k.startswith("nu_")})
+    print("figures:", {k: s1["figures"][k] for k in ("t1", "t2", "t3", "tf", "payload", "payload_unlimited")})
+
+
+def extremals():
+    """Other extremals of the unlimited twins: Newton from a grid of attitude guesses."""
+    for m in ("sun-synchronous-unlimited", "interplanetary-unlimited"):
+        seen = set()
+        for psi, beta, psid, betad, lamd in itertools.product((0.2, 0.5, 0.8, 1.1, 1.4), (0.3, 0.0, -0.3, -0.7, -1.1),
+                                                            (0.0, 0.002), (-0.002, 0.0, 0.002), (-0.0025, 0.0)):
+            s = solve(m, dict(psi=psi, beta=beta, psi_dot=psid, beta_dot=betad, lam_dot=lamd, lam0=20.0),
+                      ["--max-iterations", "80"])
+            if s.get("converged") and round(s["figures"]["tf"], 3) not in seen:
+                seen.add(round(s["figures"]["tf"], 3))
+                print(f"{m}: tf {s['figures']['tf']:.4f} s, jump at t2 {math.degrees(s['figures']['theta0']):.2f} deg,"
+                      f" from psi {psi}, beta {beta}", flush=True)
+
+
+{"table": table, "lofted": lofted, "extremals": extremals}[MODE]()
