@@ -51,12 +51,14 @@ const PHASE4: usize = 7;
 struct Expect {
     name: &'static str,
     payload: f64,
-    /// Bounds on t3 - t2 (paper: 34 s sun-synchronous, 17 s interplanetary; ours differ
-    /// with the attitude jump at t2 of the unlimited twin: 18 deg and 49 deg here, because
-    /// the vehicle and start state are not the paper's, docs/launch.md).
+    /// Bounds on t3 - t2 (paper: 34 s sun-synchronous, 17 s interplanetary; ours: 12.0 s and
+    /// 33.2 s, with the attitude jump at t2 of the unlimited twin, 18 deg and 49 deg, which
+    /// the sheet's start state sets for the sun-synchronous mission and the target geometry
+    /// for the interplanetary one, docs/launch.md; the lofted-start test below gives the
+    /// paper's sun-synchronous figures).
     regular: (f64, f64),
     /// Upper bound on the rate-limit payload loss (paper: 20 kg and about 2 kg; ours:
-    /// about 1.7 kg and 17 kg, again with the attitude jumps).
+    /// 1.7 kg and 16.6 kg, again with the attitude jumps).
     loss: f64,
 }
 
@@ -356,4 +358,75 @@ fn costate_solve_prints_the_contract_object_and_writes_the_plots() {
     let svg = std::fs::read_to_string(dir.join("trajectory.svg")).unwrap();
     assert!(svg.contains("pitch") && svg.contains("inertial flight-path angle"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The separate calibration of docs/launch.md ("A lofted start state"): the shipped
+/// sun-synchronous mission with the data sheet's Centaur burnout mass (1800 kg, not the
+/// calibrated 936.40 kg) and the start state's inertial flight-path angle raised by
+/// `LOFT_DEG` in its own plane (|r|, |v| and the plane kept), the one calibrated figure:
+/// the rate-limited solution then injects 800 kg at depletion, tf = t_dep.
+/// `python3 models/missions/tools/launch_checks.py lofted` finds it by continuation.
+const LOFT_DEG: f64 = 21.045374579;
+
+#[test]
+fn a_lofted_start_reproduces_the_sun_synchronous_regular_arc_and_payload_loss() {
+    let mut m = load("sun-synchronous").unwrap();
+    let r = [setting(&m, "r0x"), setting(&m, "r0y"), setting(&m, "r0z")];
+    let v = [setting(&m, "v0x"), setting(&m, "v0y"), setting(&m, "v0z")];
+    let rh = r.map(|x| x / norm(&r));
+    let h = cross(&r, &v);
+    let hh = h.map(|x| x / norm(&h));
+    let th = cross(&hh, &rh);
+    let gamma = (dot(&r, &v) / (norm(&r) * norm(&v))).asin() + LOFT_DEG.to_radians();
+    let v1: Vec<f64> = (0..3)
+        .map(|i| norm(&v) * (gamma.sin() * rh[i] + gamma.cos() * th[i]))
+        .collect();
+    for (name, x) in ["v0x", "v0y", "v0z"].iter().zip(&v1) {
+        m.set(name, *x).unwrap();
+    }
+    m.set("centaur_burnout_mass", 1800.0).unwrap();
+    // Guesses: the lofted solution's unknowns to two digits (the shipped ones are the
+    // sheet-state solution's, 40 % off in lam0 and a factor 2.7 in beta).
+    for (name, x) in [
+        ("psi", 1.51),
+        ("psi_dot", -0.0017),
+        ("beta", -0.61),
+        ("beta_dot", -0.0015),
+        ("lam_dot", -0.0018),
+        ("lam0", 26.0),
+        ("t1", 267.7),
+        ("sigma_mag", -2.2),
+        ("t3", 300.0),
+    ] {
+        m.set(name, x).unwrap();
+    }
+    let sol = m.solve_full().unwrap();
+    let o = &sol.outcome;
+    assert!(o.converged, "{:?}", o.error);
+    assert!(o.residual_norm < 1e-10, "residual {}", o.residual_norm);
+    let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("figure {n}"));
+    // The calibration: the sheet's vehicle injects the paper's 800 kg at depletion.
+    assert!(
+        (fig("tf") - setting(&m, "t_dep")).abs() < 1e-4,
+        "tf {}",
+        fig("tf")
+    );
+    assert!((fig("payload") - 800.0).abs() < 1e-3);
+    // Table I and the text: t3 = 301.76 s, 34 s at the rate limit, 820 kg without it
+    // (20 kg loss), t2 - t1 = 0.07 s. Ours: 300.12 s, 32.3 s, 822.3 kg (22.3 kg), 0.13 s.
+    let (t1, t2, t3) = (fig("t1"), fig("t2"), fig("t3"));
+    assert!((t3 - 301.76).abs() < 3.0, "t3 = {t3}");
+    assert!(
+        (t3 - t2 - 33.96).abs() < 0.1 * 33.96,
+        "t3 - t2 = {}",
+        t3 - t2
+    );
+    assert!(t2 - t1 > 0.0 && t2 - t1 < 0.5, "t2 - t1 = {}", t2 - t1);
+    let unlimited = fig("payload_unlimited");
+    assert!(
+        (unlimited - 820.0).abs() < 5.0,
+        "payload_unlimited {unlimited}"
+    );
+    let loss = unlimited - fig("payload");
+    assert!((loss - 20.0).abs() < 0.25 * 20.0, "loss {loss} kg");
 }
