@@ -167,6 +167,10 @@ def table():
                        ("v(t0) +100 m/s", dict(dv=0.1)), ("v(t0) -100 m/s", dict(dv=-0.1)),
                        ("h(t0) +10 km", dict(dh=10)), ("h(t0) -10 km", dict(dh=-10))):
             case(m, nm, rv(*perturb(**kw)))
+        if m == "interplanetary":
+            # Where the flatter starts lose the regular planar arc (t2 - t1 -> 0).
+            for dg in (-1, -2):
+                case(m, f"gamma(t0) {dg} deg", rv(*perturb(dgam=dg)))
         # The table's states are rebuilt from (h, v, gamma, azimuth, downrange), shifted by
         # the rebuild's offset at 3.5 deg (under 1 km, 3 m/s) so that 3.5 deg is the sheet's.
         r35, v35 = pitchover_state(3.5, T0[m])
