@@ -208,6 +208,24 @@ def lofted():
     print("start state:", {k: cur[k] for k in ("r0x", "r0y", "r0z", "v0x", "v0y", "v0z")})
     print("unknowns:", {k: v for k, v in s1["unknowns"].items() if not k.startswith("nu_")})
     print("figures:", {k: s1["figures"][k] for k in ("t1", "t2", "t3", "tf", "payload", "payload_unlimited")})
+    # A second family, higher and slower as a lofted ascent is: the sheet's pitch-over table
+    # extrapolated linearly (least squares per column) below its 3.25-4.0 deg. Far outside it,
+    # so a trend, not a state.
+    ds = sorted(PITCHOVER)
+    def fit(i):
+        ys = [PITCHOVER[d][i] for d in ds]; mx = sum(ds) / 4; my = sum(ys) / 4
+        b = sum((x - mx) * (y - my) for x, y in zip(ds, ys)) / sum((x - mx) ** 2 for x in ds)
+        return lambda d: my + b * (d - mx)
+    cols = [fit(i) for i in range(5)]
+    r35, v35 = pitchover_state(3.5, T0[m])
+    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    for d in (3.0, 2.5, 2.0, 1.5, 1.0, 0.5):
+        PITCHOVER[d] = tuple(f(d) for f in cols)
+        r, v = pitchover_state(d, T0[m])
+        sol, cur = cont(m, cur, rv(r + (R0 - r35), v + (V0 - v35)), 3)
+        sol, cur = calibrate(m, cur)
+        h, vv, g = PITCHOVER[d][:3]
+        row(f"pitch-over {d} deg extrapolated (h {h:.1f} km, v {vv:.3f} km/s, gamma {g:.1f} deg)", m, sol, cur)
 
 
 def extremals():
