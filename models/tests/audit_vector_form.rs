@@ -97,7 +97,8 @@ fn launch_singular_free_jacobian_blocks_are_b2() {
     let blocks = block_section("launch_singular_free");
     for row in [
         "d(v')/d(r) = 3 gm r r^T/|r|^5 - gm I/|r|^3",
-        "d(v')/d(lambda) = -a lambda lambda^T/|lambda|^3 + a I/|lambda|",
+        "d(f)/d(lambda) = (I - f f^T)/|lambda|",
+        "d(v')/d(lambda) = a (I - f f^T)/|lambda|",
         "d(mu')/d(r) = 15 gm (lambda . r) r r^T/|r|^7 - 3 gm r lambda^T/|r|^5 - 3 gm (lambda . r) I/|r|^5 - 3 gm lambda r^T/|r|^5",
         "d(mu')/d(lambda) = -3 gm r r^T/|r|^5 + gm I/|r|^3",
         "d(lambda')/d(mu) = -I",
@@ -105,7 +106,7 @@ fn launch_singular_free_jacobian_blocks_are_b2() {
     ] {
         assert!(blocks.lines().any(|l| l.trim() == row), "no `{row}` in\n{blocks}");
     }
-    assert_eq!(blocks.lines().count(), 7, "{blocks}");
+    assert_eq!(blocks.lines().count(), 8, "{blocks}");
 }
 
 #[test]
@@ -116,5 +117,71 @@ fn space_tug_sigma_rate_block_simplifies_lambda_dot_lambda() {
             .lines()
             .any(|l| l.trim() == "d(sigma')/d(lambda) = (beta c u lambda/(m^2 |lambda|))^T"),
         "{blocks}"
+    );
+}
+
+fn assert_blocks(model: &str, rows: &[&str]) -> String {
+    let blocks = block_section(model);
+    for row in rows {
+        assert!(
+            blocks.lines().any(|l| l.trim() == *row),
+            "{model}: no `{row}` in\n{blocks}"
+        );
+    }
+    blocks
+}
+
+/// (B4) of TN D-5117, phase 3: `delta f' = omega x delta f + delta omega x f`
+/// with `delta omega = omega_m [delta w/|w| - w (w . delta w)/|w|^3]`,
+/// `w = f x sigma`, `delta w = -[sigma x] delta f + [f x] delta sigma`.
+#[test]
+fn launch_regular_free_jacobian_blocks_are_b4() {
+    let blocks = assert_blocks(
+        "launch_regular_free",
+        &[
+            "d(omega)/d(f) = -omega_max (I - unit(f x sigma) unit(f x sigma)^T) [sigma x]/|f x sigma|",
+            "d(omega)/d(sigma) = omega_max (I - unit(f x sigma) unit(f x sigma)^T) [f x]/|f x sigma|",
+            "d(f')/d(f) = [omega x] - [f x] d(omega)/d(f)",
+            "d(f')/d(sigma) = -[f x] d(omega)/d(sigma)",
+            // (B2) with f integrated: a delta f.
+            "d(v')/d(f) = a I",
+            "d(mu')/d(lambda) = -3 gm r r^T/|r|^5 + gm I/|r|^3",
+            // (3c): sigma' = -a lambda - sigma x omega.
+            "d(sigma')/d(sigma) = [omega x] - [sigma x] d(omega)/d(sigma)",
+            "d(sigma')/d(lambda) = -a I",
+        ],
+    );
+    assert!(blocks.contains("chain rule"), "{blocks}");
+}
+
+/// (B3) of TN D-5117, phase 2: `delta f' = omega x delta f`, `delta omega = 0`
+/// (sign is piecewise constant).
+#[test]
+fn launch_regular_planar_jacobian_blocks_are_b3() {
+    let blocks = assert_blocks(
+        "launch_regular_planar",
+        &[
+            "d(f')/d(f) = [omega x]",
+            "d(sigma')/d(sigma) = [omega x]",
+            "d(v')/d(f) = a I",
+        ],
+    );
+    assert!(blocks.contains("d(omega)/d(y) = 0 for every y"), "{blocks}");
+    // No chain term: omega does not move with the state.
+    assert!(!blocks.contains("d(omega)/d(f)"), "{blocks}");
+}
+
+/// (B11) of TN D-5117, phase 1: `delta f` of the planar thrust direction (B10),
+/// with `delta lambda-hat = delta lambda/lambda - lambda (delta lambda . lambda)/lambda^3`.
+#[test]
+fn launch_singular_planar_jacobian_blocks_are_b11() {
+    assert_blocks(
+        "launch_singular_planar",
+        &[
+            "d(lam_hat)/d(lambda) = (I - lam_hat lam_hat^T)/|lambda|",
+            "d(f)/d(lambda) = ((I - n n^T)/sqrt(1 - (lam_hat . n)^2) + (lam_hat . n) (lam_hat - (lam_hat . n) n) n^T/(1 - (lam_hat . n)^2)^(3/2)) d(lam_hat)/d(lambda)",
+            "d(v')/d(lambda) = a d(f)/d(lambda)",
+            "d(v')/d(r) = 3 gm r r^T/|r|^5 - gm I/|r|^3",
+        ],
     );
 }

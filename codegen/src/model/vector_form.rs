@@ -20,6 +20,8 @@ use super::spec::{BinOp, Expr, Shape};
 use super::validate::Checked;
 use crate::print::latex_name;
 
+mod chain;
+
 /// A scalar factor.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
 enum Atom {
@@ -128,6 +130,8 @@ enum MLeaf {
     Outer(Leaf, Leaf),
     /// `[q x]`, the matrix of `w -> q x w`.
     Skew(String),
+    /// `I - x x^T/|x|^2`, with the name of `unit(x)` if the model has one.
+    Projector(String, Option<String>),
 }
 
 /// A sum of coefficients times matrix leaves.
@@ -190,21 +194,34 @@ fn leaf_text(l: &Leaf) -> String {
     }
 }
 
-fn msum_text(m: &MSum) -> String {
+fn mleaf_text(leaf: &MLeaf) -> String {
+    match leaf {
+        MLeaf::Identity => "I".to_string(),
+        MLeaf::Outer(a, b) if tex() => format!("{}\\, {}^{{T}}", leaf_text(a), leaf_text(b)),
+        MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
+        MLeaf::Skew(q) if tex() => format!("[{}]_{{\\times}}", name_text(q)),
+        MLeaf::Skew(q) => format!("[{q} x]"),
+        MLeaf::Projector(_, Some(hat)) if tex() => {
+            format!("\\left(I - {0}\\, {0}^{{T}}\\right)", name_text(hat))
+        }
+        MLeaf::Projector(x, None) if tex() => format!(
+            "\\left(I - \\frac{{{0}\\, {0}^{{T}}}}{{\\lvert {0}\\rvert^{{2}}}}\\right)",
+            name_text(x)
+        ),
+        MLeaf::Projector(_, Some(hat)) => format!("(I - {hat} {hat}^T)"),
+        MLeaf::Projector(x, None) => format!("(I - {x} {x}^T/|{x}|^2)"),
+    }
+}
+
+fn msum_terms(m: &MSum) -> Vec<(bool, String)> {
     let mut terms = Vec::new();
     for (p, leaf) in &m.0 {
-        let l = match leaf {
-            MLeaf::Identity => "I".to_string(),
-            MLeaf::Outer(a, b) if tex() => format!("{}\\, {}^{{T}}", leaf_text(a), leaf_text(b)),
-            MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
-            MLeaf::Skew(q) if tex() => format!("[{}]_{{\\times}}", name_text(q)),
-            MLeaf::Skew(q) => format!("[{q} x]"),
-        };
+        let l = mleaf_text(leaf);
         for (c, mono) in &p.0 {
             terms.push(term_text(*c, mono, Some(&l)));
         }
     }
-    join_terms(terms)
+    terms
 }
 
 /// Converts the model's expressions, `let`s inlined.
@@ -520,7 +537,7 @@ fn poly_text(p: &Poly) -> String {
     join_terms(p.0.iter().map(|(c, m)| term_text(*c, m, None)).collect())
 }
 
-fn vsum_text(v: &VSum) -> String {
+fn vsum_terms(v: &VSum) -> Vec<(bool, String)> {
     let mut terms = Vec::new();
     for (p, leaf) in &v.0 {
         let l = leaf_text(leaf);
@@ -528,7 +545,11 @@ fn vsum_text(v: &VSum) -> String {
             terms.push(term_text(*c, m, Some(&l)));
         }
     }
-    join_terms(terms)
+    terms
+}
+
+fn vsum_text(v: &VSum) -> String {
+    join_terms(vsum_terms(v))
 }
 
 /// The vector-form sections of the audit, as text and as LaTeX.
@@ -599,17 +620,41 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
         "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
     );
     if let Some(blocks) = jacobian_blocks(m) {
-        text.push_str("\nClosed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        if blocks.chained {
+            text.push_str("\nClosed-loop Jacobian by blocks, the control laws entering by the chain rule through d(u)/d(y) (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        } else {
+            text.push_str("\nClosed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        }
         latex.push_str(
             "Closed-loop Jacobian by blocks ($[q]_\\times w = q \\times w$):\n\\begin{align*}\n",
         );
-        for (row, var, plain, tex) in blocks {
+        for (row, var, plain, tex) in &blocks.laws {
+            let _ = writeln!(text, "  d({row})/d({var}) = {plain}");
+            let _ = writeln!(
+                latex,
+                "\\frac{{\\partial {}}}{{\\partial {}}} &= {tex} \\\\",
+                latex_name(row),
+                latex_name(var)
+            );
+        }
+        for control in &blocks.piecewise_constant {
+            let _ = writeln!(
+                text,
+                "  d({control})/d(y) = 0 for every y (sign is piecewise constant; a switching function marks its jumps)"
+            );
+            let _ = writeln!(
+                latex,
+                "\\frac{{\\partial {}}}{{\\partial y}} &= 0 \\quad \\text{{(sign is piecewise constant)}} \\\\",
+                latex_name(control)
+            );
+        }
+        for (row, var, plain, tex) in &blocks.rows {
             let _ = writeln!(text, "  d({row}')/d({var}) = {plain}");
             let _ = writeln!(
                 latex,
                 "\\frac{{\\partial \\dot{{{}}}}}{{\\partial {}}} &= {tex} \\\\",
-                latex_name(&row),
-                latex_name(&var)
+                latex_name(row),
+                latex_name(var)
             );
         }
         latex.push_str("\\end{align*}\n");
@@ -617,65 +662,281 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
     Some(VectorForm { text, latex })
 }
 
+/// One printed block: the row, the variable, text and LaTeX.
+type Block = (String, String, String, String);
+
+/// The Jacobian blocks of the audit.
+struct Blocks {
+    /// `d(u)/d(y)` of the control laws and the `let`s they use, when nonzero.
+    laws: Vec<Block>,
+    /// Controls whose law is piecewise constant (`sign`).
+    piecewise_constant: Vec<String>,
+    /// `d(x')/d(y)`.
+    rows: Vec<Block>,
+    /// Whether the rows take the laws by the chain rule (else substituted).
+    chained: bool,
+}
+
 /// The closed-loop Jacobian by blocks, `d(v')/d(lambda) = ...`: the rates with
 /// the controls held fixed, then the laws substituted into the rates (not into
-/// H, whose derivative would gain `dH/du du/dx`), differentiated by block.
-fn jacobian_blocks(m: &Checked) -> Option<Vec<(String, String, String, String)>> {
-    let conv = Converter { m, closed: true };
+/// H, whose derivative would gain `dH/du du/dx`), differentiated by block. A
+/// law the polynomial algebra cannot substitute (`sign`, `sqrt`,
+/// `unit(cross(f, sigma))`) enters by the chain rule instead,
+/// `d(x')/d(y) = [d(x')/d(y)]_u + d(x')/d(u) d(u)/d(y)`, as TN D-5117 writes
+/// (B4) with `delta omega` and (B2) with the `delta f` of (B11).
+fn jacobian_blocks(m: &Checked) -> Option<Blocks> {
     let Value::S(h_open) = (Converter { m, closed: false }).value(m.hamiltonian)? else {
         return None;
     };
-    for c in &m.controls {
-        conv.value(c.value)?;
-    }
-    let substitute = |v: Value| -> Option<Value> {
-        Some(match v {
-            Value::S(p) => Value::S(subst_poly(&p, &conv)?),
-            Value::V(s) => Value::V(subst_vsum(&s, &conv)?),
-        })
-    };
     let mut vars: Vec<(String, Shape)> = Vec::new();
-    let mut rates: Vec<(String, Value)> = Vec::new();
+    let mut open: Vec<(String, Value)> = Vec::new();
     for s in &m.states {
         vars.push((s.name.text.clone(), s.shape));
-        let open = match s.shape {
-            Shape::Vector3 => Value::V(grad(&h_open, &s.costate.text)),
-            Shape::Scalar => Value::S(derivative(&h_open, &s.costate.text)),
-        };
-        rates.push((s.name.text.clone(), substitute(open)?));
+        open.push((
+            s.name.text.clone(),
+            match s.shape {
+                Shape::Vector3 => Value::V(grad(&h_open, &s.costate.text)),
+                Shape::Scalar => Value::S(derivative(&h_open, &s.costate.text)),
+            },
+        ));
     }
     for s in &m.states {
         vars.push((s.costate.text.clone(), s.shape));
-        let open = match s.shape {
-            Shape::Vector3 => Value::V(grad(&h_open, &s.name.text).scale(&Poly::constant(-1.0))),
-            Shape::Scalar => Value::S(derivative(&h_open, &s.name.text).scale(-1.0)),
-        };
-        rates.push((s.costate.text.clone(), substitute(open)?));
+        open.push((
+            s.costate.text.clone(),
+            match s.shape {
+                Shape::Vector3 => {
+                    Value::V(grad(&h_open, &s.name.text).scale(&Poly::constant(-1.0)))
+                }
+                Shape::Scalar => Value::S(derivative(&h_open, &s.name.text).scale(-1.0)),
+            },
+        ));
     }
-    let block = |rate: &Value, var: &str, shape: Shape| match (rate, shape) {
-        (Value::V(v), Shape::Vector3) => msum_text(&jacobian(v, var)),
-        (Value::V(v), Shape::Scalar) => vsum_text(&vderivative(v, var)),
+    // The laws' own derivatives, printed in either case (the `delta f` of
+    // (B11) and after it, the `delta omega` of (B4)).
+    let mut chain = chain::Chain::new(m);
+    let mut complete = true;
+    for c in &m.controls {
+        for (var, _) in &vars {
+            complete &= chain.derivative(&Expr::Name(c.name.clone()), var).is_some();
+        }
+    }
+    let substituted = substituted_rows(m, &open, &vars);
+    if substituted.is_none() && !complete {
+        return None;
+    }
+    let mut laws = Vec::new();
+    let mut piecewise_constant = Vec::new();
+    if complete {
+        let defined = m
+            .lets
+            .iter()
+            .chain(m.control_order.iter().map(|&i| &m.controls[i]));
+        for d in defined {
+            let mut any = false;
+            for (var, _) in &vars {
+                if let Some(l) = chain.blocks.get(&(d.name.text.clone(), var.clone())) {
+                    if !l.is_zero() {
+                        any = true;
+                        laws.push((
+                            d.name.text.clone(),
+                            var.clone(),
+                            chain::lin_text(l),
+                            in_latex(|| chain::lin_text(l)),
+                        ));
+                    }
+                }
+            }
+            let is_control = m.controls.iter().any(|c| c.name.text == d.name.text);
+            if is_control && !any && chain.met_sign {
+                piecewise_constant.push(d.name.text.clone());
+            }
+        }
+    }
+    let (rows, chained) = match substituted {
+        Some(rows) => (rows, false),
+        None => (chained_rows(m, &open, &vars, &chain), true),
+    };
+    Some(Blocks {
+        laws,
+        piecewise_constant,
+        rows,
+        chained,
+    })
+}
+
+/// The printed terms of `d rate / d var`, the controls held fixed, projectors
+/// folded (`a (I - f f^T)/|lambda|`).
+fn block_terms(m: &Checked, rate: &Value, var: &str, shape: Shape) -> Vec<(bool, String)> {
+    match (rate, shape) {
+        (Value::V(v), Shape::Vector3) => msum_terms(&fold_projectors(jacobian(v, var), m)),
+        (Value::V(v), Shape::Scalar) => vsum_terms(&vderivative(v, var)),
         (Value::S(p), Shape::Vector3) => {
             let g = vsum_text(&grad(p, var));
             match (g.as_str(), tex()) {
-                ("0", _) => g,
-                (_, true) => format!("\\left({g}\\right)^{{T}}"),
-                (_, false) => format!("({g})^T"),
+                ("0", _) => Vec::new(),
+                (_, true) => vec![(false, format!("\\left({g}\\right)^{{T}}"))],
+                (_, false) => vec![(false, format!("({g})^T"))],
             }
         }
-        (Value::S(p), Shape::Scalar) => poly_text(&derivative(p, var)),
-    };
+        (Value::S(p), Shape::Scalar) => derivative(p, var)
+            .0
+            .iter()
+            .map(|(c, mono)| term_text(*c, mono, None))
+            .collect(),
+    }
+}
+
+/// The rates with the laws substituted, differentiated by block.
+fn substituted_rows(
+    m: &Checked,
+    open: &[(String, Value)],
+    vars: &[(String, Shape)],
+) -> Option<Vec<Block>> {
+    let conv = Converter { m, closed: true };
+    for c in &m.controls {
+        conv.value(c.value)?;
+    }
+    let mut rates = Vec::new();
+    for (row, v) in open {
+        let closed = match v {
+            Value::S(p) => Value::S(subst_poly(p, &conv)?),
+            Value::V(s) => Value::V(subst_vsum(s, &conv)?),
+        };
+        rates.push((row.clone(), closed));
+    }
     let mut out = Vec::new();
     for (row, rate) in &rates {
-        for (var, shape) in &vars {
-            let plain = block(rate, var, *shape);
-            if plain != "0" {
-                let tex = in_latex(|| block(rate, var, *shape));
-                out.push((row.clone(), var.clone(), plain, tex));
+        for (var, shape) in vars {
+            let terms = block_terms(m, rate, var, *shape);
+            if !terms.is_empty() {
+                let tex = in_latex(|| join_terms(block_terms(m, rate, var, *shape)));
+                out.push((row.clone(), var.clone(), join_terms(terms), tex));
             }
         }
     }
     Some(out)
+}
+
+/// The rates with the controls held fixed, plus `d(x')/d(u) d(u)/d(y)` for
+/// every control `u` whose law depends on `y`.
+fn chained_rows(
+    m: &Checked,
+    open: &[(String, Value)],
+    vars: &[(String, Shape)],
+    chain: &chain::Chain,
+) -> Vec<Block> {
+    let terms = |rate: &Value, var: &str, shape: Shape| {
+        let mut terms = block_terms(m, rate, var, shape);
+        for c in &m.controls {
+            let u = &c.name.text;
+            let depends = chain
+                .blocks
+                .get(&(u.clone(), var.to_owned()))
+                .is_some_and(|l| !l.is_zero());
+            if depends {
+                let r = chain::reference_text(u, var);
+                terms.extend(chained_terms(m, rate, u, c.shape, &r));
+            }
+        }
+        terms
+    };
+    let mut out = Vec::new();
+    for (row, rate) in open {
+        for (var, shape) in vars {
+            let t = terms(rate, var, *shape);
+            if !t.is_empty() {
+                let tex = in_latex(|| join_terms(terms(rate, var, *shape)));
+                out.push((row.clone(), var.clone(), join_terms(t), tex));
+            }
+        }
+    }
+    out
+}
+
+/// `d(rate)/d(u) R` for the printed reference `R` = `d(u)/d(y)`: one term keeps
+/// its coefficient in front (`-[f x] d(omega)/d(f)`), a sum is parenthesised.
+fn chained_terms(m: &Checked, rate: &Value, u: &str, shape: Shape, r: &str) -> Vec<(bool, String)> {
+    let sep = if tex() { "\\," } else { " " };
+    let single = |p: &Poly, leaf: String| match p.0.as_slice() {
+        [(c, mono)] => Some(term_text(*c, mono, Some(&leaf))),
+        _ => None,
+    };
+    let one = match (rate, shape) {
+        (Value::V(v), Shape::Vector3) => {
+            let j = fold_projectors(jacobian(v, u), m);
+            match j.0.as_slice() {
+                [] => return Vec::new(),
+                [(p, MLeaf::Identity)] => single(p, r.to_owned()),
+                [(p, leaf)] => single(p, format!("{}{sep}{r}", mleaf_text(leaf))),
+                _ => None,
+            }
+        }
+        (Value::V(v), Shape::Scalar) => {
+            let d = vderivative(v, u);
+            match d.0.as_slice() {
+                [] => return Vec::new(),
+                [(p, leaf)] => single(p, format!("{}{sep}{r}", leaf_text(leaf))),
+                _ => None,
+            }
+        }
+        (Value::S(p), Shape::Scalar) => {
+            let d = derivative(p, u);
+            match d.0.as_slice() {
+                [] => return Vec::new(),
+                [(c, mono)] => Some(term_text(*c, mono, Some(r))),
+                _ => None,
+            }
+        }
+        (Value::S(_), Shape::Vector3) => None,
+    };
+    if let Some(t) = one {
+        return vec![t];
+    }
+    let outer = join_terms(block_terms(m, rate, u, shape));
+    if outer == "0" {
+        return Vec::new();
+    }
+    if tex() {
+        vec![(false, format!("\\left({outer}\\right){sep}{r}"))]
+    } else {
+        vec![(false, format!("({outer}) {r}"))]
+    }
+}
+
+/// `c I/|x| - c x x^T/|x|^3` -> `c (I - f f^T)/|x|` where the model names
+/// `f = unit(x)`: the derivative of unit(x) as the papers write it (the
+/// phase-4 `delta f` of TN D-5117 after (B11)).
+fn fold_projectors(mut j: MSum, m: &Checked) -> MSum {
+    loop {
+        let found = j.0.iter().enumerate().find_map(|(i, (q, leaf))| {
+            let MLeaf::Outer(Leaf::Name(x), Leaf::Name(y)) = leaf else {
+                return None;
+            };
+            if x != y {
+                return None;
+            }
+            let target = q
+                .mul(&Poly::atom(Atom::Norm(x.clone())).powi(2)?)
+                .scale(-1.0);
+            let k = j.0.iter().position(|(p, l)| {
+                *l == MLeaf::Identity && p.clone().add(&target.scale(-1.0)).0.is_empty()
+            })?;
+            Some((i, k, x.clone()))
+        });
+        let Some((i, k, x)) = found else {
+            return j;
+        };
+        let unit = format!("unit({x})");
+        let hat = m
+            .lets
+            .iter()
+            .chain(&m.controls)
+            .find(|d| d.value.to_string() == unit)
+            .map(|d| d.name.text.clone());
+        j.0[k].1 = MLeaf::Projector(x, hat);
+        j.0.remove(i);
+    }
 }
 
 /// The value of control `name` under its law, if `name` is a control.
