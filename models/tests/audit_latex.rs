@@ -115,3 +115,44 @@ fn every_latex_audit_compiles_where_pdflatex_is_installed() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Like the text audit, the LaTeX document defines each temporary once for the
+/// whole document, before the sections that use it, and a temporary keeps its
+/// number from section to section (the Jacobian uses the `t_k` of the rates).
+#[test]
+fn latex_temporaries_are_defined_once_for_the_whole_document() {
+    for model in MODELS {
+        let tex = latex(model);
+        let temps_start = tex
+            .find("\\subsection*{Temporaries")
+            .unwrap_or_else(|| panic!("{model}: no temporaries section"));
+        let first_section = tex
+            .find("\\subsection*{Canonical equations, controls held fixed}")
+            .unwrap();
+        assert!(temps_start < first_section, "{model}");
+        let mut defined = std::collections::HashSet::new();
+        for line in tex.lines() {
+            if let Some(rest) = line.strip_prefix("t_{") {
+                let k = &rest[..rest.find('}').unwrap()];
+                assert!(
+                    defined.insert(k.to_owned()),
+                    "{model}: t_{{{k}}} defined twice"
+                );
+            }
+        }
+        // Every definition sits in the one temporaries section.
+        let temps = &tex[temps_start..first_section];
+        assert_eq!(
+            temps.lines().filter(|l| l.starts_with("t_{")).count(),
+            defined.len(),
+            "{model}"
+        );
+        // And a temporary is used by more than one section.
+        let sections: Vec<&str> = tex[first_section..].split("\\subsection*").collect();
+        let shared = defined.iter().any(|k| {
+            let name = format!("t_{{{k}}}");
+            sections.iter().filter(|s| s.contains(&name)).count() > 1
+        });
+        assert!(shared, "{model}: no temporary shared between sections");
+    }
+}

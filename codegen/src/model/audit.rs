@@ -65,9 +65,7 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     let rates: Vec<String> = order.iter().map(|n| format!("{n}'")).collect();
     let control_names: Vec<String> = d.control_map.iter().map(|(s, _)| name_of(*s)).collect();
 
-    let open = Program::new(g, &d.rhs_open);
     let laws: Vec<ExprId> = d.control_map.iter().map(|(_, e)| *e).collect();
-    let laws_prog = Program::new(g, &laws);
     let rhs_prog = Program::new(g, &d.rhs);
     let (jac_outs, jac_names, jac_tex) = nonzero(d, &d.jacobian, &rates, &order);
     let jac_prog = Program::new(g, &jac_outs);
@@ -114,7 +112,6 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         f_names.extend(n);
         f_tex.extend(tex);
     }
-    let f_prog = Program::new(g, &f_outs);
 
     let spec = m.spec;
     let mut header = format!(
@@ -236,54 +233,53 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     text.push('\n');
     text.push_str(&ops);
 
+    // One program for the whole document, as for the text listing: a
+    // temporary is defined once and keeps its number in every section.
+    let rate_tex: Vec<String> = rates.iter().map(|r| tex_rate_or_name(r)).collect();
+    let law_tex: Vec<String> = control_names.iter().map(|n| latex_name(n)).collect();
+    let tex_sections = [
+        rate_tex,
+        law_tex,
+        jac_tex,
+        pjac_tex,
+        vec!["H".to_string()],
+        f_tex,
+    ];
+    let doc_outputs: Vec<ExprId> = d
+        .rhs_open
+        .iter()
+        .chain(&laws)
+        .chain(&jac_outs)
+        .chain(&pjac_outs)
+        .chain([&d.hamiltonian])
+        .chain(&f_outs)
+        .copied()
+        .collect();
+    let (temps_tex, blocks) = Program::new(g, &doc_outputs).to_latex_sections(&tex_sections);
+    let titles = [
+        "Canonical equations, controls held fixed",
+        "Control laws",
+        "Closed-loop Jacobian (nonzero entries)",
+        "Parameter Jacobian (nonzero entries)",
+        "Hamiltonian with the control laws substituted",
+        "Boundary and switching functions and their gradients",
+    ];
+    let mut tex_parts = vec![
+        (
+            "Canonical equations in vector form, controls held fixed",
+            vector.map(|v| v.latex).unwrap_or_default(),
+        ),
+        (
+            "Temporaries (defined once, used by the sections below)",
+            temps_tex,
+        ),
+    ];
+    tex_parts.extend(titles.into_iter().zip(blocks));
     let latex = latex_document(&LatexParts {
         title: &format!("Audit of model {} ({})", spec.name, spec.type_name),
         header: &header,
         declared: &declared,
-        sections: &[
-            (
-                "Canonical equations in vector form, controls held fixed",
-                vector.map(|v| v.latex).unwrap_or_default(),
-            ),
-            (
-                "Canonical equations, controls held fixed",
-                open.to_latex(
-                    &rates
-                        .iter()
-                        .map(|r| tex_rate_or_name(r))
-                        .collect::<Vec<_>>(),
-                ),
-            ),
-            (
-                "Control laws",
-                laws_prog.to_latex(
-                    &control_names
-                        .iter()
-                        .map(|n| latex_name(n))
-                        .collect::<Vec<_>>(),
-                ),
-            ),
-            (
-                "Closed-loop Jacobian (nonzero entries)",
-                jac_prog.to_latex(&jac_tex),
-            ),
-            (
-                "Parameter Jacobian (nonzero entries)",
-                pjac_prog.to_latex(&pjac_tex),
-            ),
-            (
-                "Hamiltonian with the control laws substituted",
-                Program::new(g, &[d.hamiltonian]).to_latex(&["H".to_string()]),
-            ),
-            (
-                "Boundary and switching functions and their gradients",
-                if f_outs.is_empty() {
-                    String::new()
-                } else {
-                    f_prog.to_latex(&f_tex)
-                },
-            ),
-        ],
+        sections: &tex_parts,
         ops: &ops,
     });
 
