@@ -162,7 +162,7 @@ use proc_macro2::TokenTree;
 /// - `#[cfg(test)] mod <registered_name>_checks` with the tests `jacobian`,
 ///   `rhs_is_symplectic_gradient` and `hamiltonian`, plus `param_jacobian` when
 ///   the model has parameters or inputs and `function_gradients` when it declares
-///   functions; each calls `costate_runtime::check` at five sample points and
+///   functions; each calls `costate_runtime::dual_check` at five sample points and
 ///   panics with the model, the entry and both values on a mismatch. (They are
 ///   compiled only in the crate's own `cargo test`, not in doc tests.)
 ///

@@ -7,7 +7,7 @@
 //! model was derived.
 
 pub mod baseline;
-pub mod check;
+pub mod dual_check;
 pub mod ensemble;
 pub mod integrate;
 pub mod lanes;

@@ -1,5 +1,5 @@
 //! The `#[cfg(test)]` module emitted with each model: one test per verification of
-//! `costate_runtime::check`, with the model's sample ranges.
+//! `costate_runtime::dual_check`, with the model's sample ranges.
 
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -63,7 +63,7 @@ pub(super) fn emit_generated_tests(m: &Checked, d: &Derived) -> TokenStream {
             #[doc = #doc]
             #[test]
             fn #f() {
-                if let Err(e) = ::costate_runtime::check::#check(&super::#ty, &RANGES) {
+                if let Err(e) = ::costate_runtime::dual_check::#check(&super::#ty, &RANGES) {
                     panic!("{e}");
                 }
             }
@@ -77,7 +77,7 @@ pub(super) fn emit_generated_tests(m: &Checked, d: &Derived) -> TokenStream {
         #[cfg(test)]
         #[doc = #doc]
         mod #module {
-            const RANGES: ::costate_runtime::check::Ranges<'static> = ::costate_runtime::check::Ranges {
+            const RANGES: ::costate_runtime::dual_check::Ranges<'static> = ::costate_runtime::dual_check::Ranges {
                 independent: (#t_lo, #t_hi),
                 y: &[#(#ys),*],
                 p: &[#(#ps),*],
