@@ -185,3 +185,21 @@ fn launch_singular_planar_jacobian_blocks_are_b11() {
         ],
     );
 }
+
+/// The turning laws (8), (9) and the planar thrust direction (B10), which the
+/// polynomial algebra cannot substitute, still print in the vector notation.
+#[test]
+fn tn_d5117_control_laws_print_8_9_and_b10() {
+    assert_rows(
+        "launch_regular_free",
+        &["omega = omega_max unit(f x sigma)"],
+    );
+    assert_rows(
+        "launch_regular_planar",
+        &["omega = omega_max sign((f x sigma) . n) n"],
+    );
+    assert_rows(
+        "launch_singular_planar",
+        &["f = (lam_hat - (lam_hat . n) n)/sqrt(1 - (lam_hat . n)^2)"],
+    );
+}

@@ -11,7 +11,9 @@
 //! `grad (z . (x x q)) = q x z` and the product and power rules; like terms are
 //! collected. Models whose Hamiltonian needs anything else (a component `v[0]`,
 //! `sin`, a vector literal, a division by a sum) get no vector form: the scalar
-//! listing stands alone.
+//! listing stands alone. Control laws the algebra cannot substitute into the
+//! rates (`sign`, `sqrt`, `unit(cross(f, sigma))`) enter the Jacobian blocks
+//! by the chain rule ([`chain`]).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -601,7 +603,13 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
                 Value::S(p) => Some(poly_text(&p)),
             };
             let closed = Converter { m, closed: true };
-            let plain = law(&closed)?;
+            let Some(plain) = law(&closed) else {
+                // Outside the polynomial algebra (`sign`, `sqrt`, a unit
+                // vector of a cross product): the law as declared, in the
+                // same notation.
+                let (plain, tex) = chain::Chain::new(m).law_text(c.value);
+                return Some((c.name.text.clone(), plain, tex));
+            };
             let tex = in_latex(|| law(&closed))?;
             Some((c.name.text.clone(), plain, tex))
         })
@@ -617,7 +625,7 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
     }
     let _ = writeln!(
         text,
-        "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
+        "  (|v| is the norm of v, unit(v) = v/|v|, (u . w) the dot product, (p x q) the cross product)"
     );
     if let Some(blocks) = jacobian_blocks(m) {
         if blocks.chained {

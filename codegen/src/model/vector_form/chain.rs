@@ -119,7 +119,7 @@ impl Lin {
     }
     /// `self` as one term: itself, or a group with the factor that ends every
     /// term taken out on the right (`(P - n n^T P)` -> `(I - n n^T) P`).
-    fn as_term(self, shapes: &dyn Fn(&Factor) -> bool) -> Option<Term> {
+    fn into_term(self, shapes: &dyn Fn(&Factor) -> bool) -> Option<Term> {
         match self.0.len() {
             0 => None,
             1 => self.0.into_iter().next(),
@@ -281,7 +281,7 @@ impl<'a> Chain<'a> {
         if pure_number(&b) {
             return a.scale(b.0[0].c);
         }
-        match (a.as_term(&shapes), b.as_term(&shapes)) {
+        match (a.into_term(&shapes), b.into_term(&shapes)) {
             (Some(a), Some(b)) => Lin(vec![mul_terms(a, b)]),
             _ => Lin::default(),
         }
@@ -466,14 +466,27 @@ impl<'a> Chain<'a> {
     /// `let` or a control written as its name; with its precedence (1 a sum,
     /// 2 a product, 3 a negation, 4 a power, 5 an atom).
     fn printed(&self, e: &Expr, latex: bool) -> (String, u8) {
+        self.printed_as(e, latex, true)
+    }
+
+    /// A control law in the audit's notation, `omega = omega_max unit(f x sigma)`
+    /// (text, LaTeX): the law itself, its sub-expressions named.
+    pub(super) fn law_text(&self, e: &Expr) -> (String, String) {
+        (
+            self.printed_as(e, false, false).0,
+            self.printed_as(e, true, false).0,
+        )
+    }
+
+    fn printed_as(&self, e: &Expr, latex: bool, named: bool) -> (String, u8) {
         let shown = e.to_string();
-        if let Some(d) = self
-            .m
-            .lets
-            .iter()
-            .chain(&self.m.controls)
-            .find(|d| d.value.to_string() == shown)
-        {
+        if let Some(d) = named.then_some(()).and(
+            self.m
+                .lets
+                .iter()
+                .chain(&self.m.controls)
+                .find(|d| d.value.to_string() == shown),
+        ) {
             return (self.name(&d.name.text, latex), 5);
         }
         let wrap = |(s, p): (String, u8), min: u8| {
@@ -517,8 +530,10 @@ impl<'a> Chain<'a> {
                     ("norm", [u], true) => format!("\\lvert {}\\rvert", strip_parens(u)),
                     ("unit", [u], false) => format!("unit({})", strip_parens(u)),
                     ("unit", [u], true) => format!("\\widehat{{{}}}", strip_parens(u)),
-                    ("sqrt", [u], false) => format!("sqrt({u})"),
-                    ("sqrt", [u], true) => format!("\\sqrt{{{u}}}"),
+                    ("sqrt", [u], false) => format!("sqrt({})", strip_parens(u)),
+                    ("sqrt", [u], true) => format!("\\sqrt{{{}}}", strip_parens(u)),
+                    (f, [u], false) => format!("{f}({})", strip_parens(u)),
+                    (f, [u], true) => format!("\\operatorname{{{f}}}({})", strip_parens(u)),
                     (f, _, false) => format!("{f}({})", a.join(", ")),
                     (f, _, true) => format!("\\operatorname{{{f}}}({})", a.join(", ")),
                 };
