@@ -480,13 +480,15 @@ impl<'a> Chain<'a> {
 
     fn printed_as(&self, e: &Expr, latex: bool, named: bool) -> (String, u8) {
         let shown = e.to_string();
-        if let Some(d) = named.then_some(()).and(
-            self.m
-                .lets
-                .iter()
-                .chain(&self.m.controls)
-                .find(|d| d.value.to_string() == shown),
-        ) {
+        let named_as = self
+            .m
+            .lets
+            .iter()
+            .chain(&self.m.controls)
+            // A `let` that only renames (`let x = r`) would rename every `r`.
+            .find(|d| !matches!(d.value, Expr::Name(_)) && d.value.to_string() == shown)
+            .filter(|_| named);
+        if let Some(d) = named_as {
             return (self.name(&d.name.text, latex), 5);
         }
         let wrap = |(s, p): (String, u8), min: u8| {
