@@ -53,6 +53,7 @@ pub mod diff;
 pub mod emit;
 pub mod eval;
 pub mod ir;
+pub mod latex_listing;
 pub mod listing;
 pub mod model;
 pub mod ops;

@@ -36,6 +36,20 @@ pub struct Section {
 pub struct Listing {
     pub text: String,
     pub temporaries: usize,
+    /// How each temporary of the listing's program is written, by number (so
+    /// that the LaTeX audit, [`crate::latex_listing`], uses the same names).
+    pub temp_names: Vec<TempName>,
+}
+
+/// How the listing writes one temporary.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum TempName {
+    /// Defined once under this name (`t3`, `|r|`, `lam_hat[0]`).
+    Defined(String),
+    /// Written out where it is used (a name, a power of one, a short definition).
+    InPlace,
+    /// The negation of the temporary with this number.
+    Twin(usize),
 }
 
 /// Longest definition of an unnamed temporary that is written in place.
@@ -332,12 +346,14 @@ pub fn listing(g: &Graph, sections: &[Section], named: &HashMap<ExprId, String>)
 
     let mut text = String::from("Temporaries (defined once, used by the sections below):\n");
     let mut defined = 0;
+    let mut temp_names = vec![TempName::InPlace; n];
     let is_name = |s: &str| {
         s.chars()
             .all(|c| c.is_alphanumeric() || "_[]|^".contains(c))
     };
     for &(k, e) in &temps {
-        if printer.twin[k].is_some() {
+        if let Some(j) = printer.twin[k] {
+            temp_names[k] = TempName::Twin(j);
             continue;
         }
         let definition = printer.render(e, true).out;
@@ -364,6 +380,7 @@ pub fn listing(g: &Graph, sections: &[Section], named: &HashMap<ExprId, String>)
             continue;
         }
         defined += 1;
+        temp_names[k] = TempName::Defined(printer.names[k].clone());
         text += &format!("  {} = {definition}\n", printer.names[k]);
     }
     let mut i = 0;
@@ -383,6 +400,7 @@ pub fn listing(g: &Graph, sections: &[Section], named: &HashMap<ExprId, String>)
     Listing {
         text,
         temporaries: defined,
+        temp_names,
     }
 }
 

@@ -198,7 +198,8 @@ fn latex_number(c: f64) -> String {
     }
 }
 
-struct Latex<'a>(&'a Program);
+/// The LaTeX style (also used by [`crate::latex_listing`]).
+pub(crate) struct Latex<'a>(pub(crate) &'a Program);
 
 impl Style for Latex<'_> {
     type Out = String;
@@ -291,43 +292,11 @@ impl Program {
         }
         s + "\\end{aligned}\n"
     }
-
-    /// The temporaries as one `aligned` block (empty if there are none), then
-    /// one block per section of consecutive outputs (`sections[j]` names the
-    /// outputs of section j): a temporary is defined once for the whole
-    /// document and keeps its number in every section that uses it.
-    pub fn to_latex_sections(&self, sections: &[Vec<String>]) -> (String, Vec<String>) {
-        let st = self.statements(&Latex(self));
-        let mut temps = String::new();
-        if !st.temps.is_empty() {
-            temps.push_str("\\begin{aligned}\n");
-            for (k, e) in st.temps {
-                temps += &format!("t_{{{k}}} &= {e} \\\\\n");
-            }
-            temps.push_str("\\end{aligned}\n");
-        }
-        let mut outputs = st.outputs.into_iter();
-        let blocks = sections
-            .iter()
-            .map(|names| {
-                if names.is_empty() {
-                    return String::new();
-                }
-                let mut s = String::from("\\begin{aligned}\n");
-                for i in 0..names.len() {
-                    let e = outputs.next().unwrap_or_default();
-                    s += &format!("{} &= {e} \\\\\n", latex_output_name(names, i));
-                }
-                s + "\\end{aligned}\n"
-            })
-            .collect();
-        (temps, blocks)
-    }
 }
 
 /// Output names that look like symbol names (`v[0]`, `lam_r`) are typeset like
 /// symbols, others verbatim.
-fn latex_output_name(output_names: &[String], i: usize) -> String {
+pub(crate) fn latex_output_name(output_names: &[String], i: usize) -> String {
     match output_names.get(i) {
         Some(n) if n.chars().all(|c| c.is_alphanumeric() || "_[]".contains(c)) => latex_name(n),
         Some(n) => n.clone(),

@@ -117,8 +117,9 @@ fn every_latex_audit_compiles_where_pdflatex_is_installed() {
 }
 
 /// Like the text audit, the LaTeX document defines each temporary once for the
-/// whole document, before the sections that use it, and a temporary keeps its
-/// number from section to section (the Jacobian uses the `t_k` of the rates).
+/// whole document, before the sections that use it, under the text's names
+/// (`t3` is `t_{3}`, `|r|` is `\lvert r\rvert`), and a temporary keeps its
+/// name from section to section (the Jacobian uses the `t_k` of the rates).
 #[test]
 fn latex_temporaries_are_defined_once_for_the_whole_document() {
     for model in MODELS {
@@ -147,6 +148,27 @@ fn latex_temporaries_are_defined_once_for_the_whole_document() {
             defined.len(),
             "{model}"
         );
+        // The same temporaries as the text audit, under the same names.
+        let text = Command::new(env!("CARGO_BIN_EXE_costate"))
+            .args(["audit", model])
+            .output()
+            .unwrap();
+        let text = String::from_utf8(text.stdout).unwrap();
+        let text_temps = &text[text.find("Temporaries").unwrap()..];
+        let text_temps = &text_temps[..text_temps.find("\n\n").unwrap()];
+        let text_names: Vec<&str> = text_temps
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.trim().split(" = ").next())
+            .collect();
+        let tex_count = temps.lines().filter(|l| l.contains(" &= ")).count();
+        assert_eq!(tex_count, text_names.len(), "{model}");
+        for name in text_names.iter().filter(|n| n.starts_with('t')) {
+            let k = name.trim_start_matches('t');
+            if k.chars().all(|c| c.is_ascii_digit()) {
+                assert!(defined.contains(k), "{model}: {name} is not t_{{{k}}}");
+            }
+        }
         // And a temporary is used by more than one section.
         let sections: Vec<&str> = tex[first_section..].split("\\subsection*").collect();
         let shared = defined.iter().any(|k| {
@@ -155,4 +177,16 @@ fn latex_temporaries_are_defined_once_for_the_whole_document() {
         });
         assert!(shared, "{model}: no temporary shared between sections");
     }
+}
+
+#[test]
+fn latex_temporaries_are_named_like_the_text() {
+    let tex = latex("launch_singular_free");
+    // |r| and the control law f = lambda/|lambda| by name, as in the text.
+    assert!(tex.contains("\\lvert r\\rvert &= \\sqrt{"), "{tex}");
+    assert!(
+        tex.contains("f_{0} &= \\frac{\\lambda_{0}}{\\lvert \\lambda\\rvert}"),
+        "{tex}"
+    );
+    assert!(tex.contains("{\\lvert r\\rvert}^{3}"), "{tex}");
 }

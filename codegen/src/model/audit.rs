@@ -1,6 +1,7 @@
 //! The audit: the derived equations as text and LaTeX, built at expansion time
 //! so that a reviewer can hold them against a paper (`costate audit MODEL`).
 
+use crate::latex_listing::latex_listing;
 use crate::listing::{listing, Section};
 use crate::print::latex_name;
 use crate::{ExprId, OpCount, Program};
@@ -233,8 +234,8 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
     text.push('\n');
     text.push_str(&ops);
 
-    // One program for the whole document, as for the text listing: a
-    // temporary is defined once and keeps its number in every section.
+    // The program of the text listing, with its temporaries' names: each is
+    // defined once for the whole document and keeps its name in every section.
     let rate_tex: Vec<String> = rates.iter().map(|r| tex_rate_or_name(r)).collect();
     let law_tex: Vec<String> = control_names.iter().map(|n| latex_name(n)).collect();
     let tex_sections = [
@@ -255,7 +256,7 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         .chain(&f_outs)
         .copied()
         .collect();
-    let (temps_tex, blocks) = Program::new(g, &doc_outputs).to_latex_sections(&tex_sections);
+    let (temps_tex, blocks) = latex_listing(g, &doc_outputs, &tex_sections, &listing.temp_names);
     let titles = [
         "Canonical equations, controls held fixed",
         "Control laws",
