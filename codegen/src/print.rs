@@ -198,7 +198,8 @@ fn latex_number(c: f64) -> String {
     }
 }
 
-struct Latex<'a>(&'a Program);
+/// The LaTeX style (also used by [`crate::latex_listing`]).
+pub(crate) struct Latex<'a>(pub(crate) &'a Program);
 
 impl Style for Latex<'_> {
     type Out = String;
@@ -287,15 +288,18 @@ impl Program {
             s += &format!("t_{{{k}}} &= {e} \\\\\n");
         }
         for (i, e) in st.outputs.into_iter().enumerate() {
-            let name = match output_names.get(i) {
-                Some(n) if n.chars().all(|c| c.is_alphanumeric() || "_[]".contains(c)) => {
-                    latex_name(n)
-                }
-                Some(n) => n.clone(),
-                None => format!("\\mathrm{{out}}_{{{i}}}"),
-            };
-            s += &format!("{name} &= {e} \\\\\n");
+            s += &format!("{} &= {e} \\\\\n", latex_output_name(output_names, i));
         }
         s + "\\end{aligned}\n"
+    }
+}
+
+/// Output names that look like symbol names (`v[0]`, `lam_r`) are typeset like
+/// symbols, others verbatim.
+pub(crate) fn latex_output_name(output_names: &[String], i: usize) -> String {
+    match output_names.get(i) {
+        Some(n) if n.chars().all(|c| c.is_alphanumeric() || "_[]".contains(c)) => latex_name(n),
+        Some(n) => n.clone(),
+        None => format!("\\mathrm{{out}}_{{{i}}}"),
     }
 }

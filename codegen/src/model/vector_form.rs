@@ -11,7 +11,9 @@
 //! `grad (z . (x x q)) = q x z` and the product and power rules; like terms are
 //! collected. Models whose Hamiltonian needs anything else (a component `v[0]`,
 //! `sin`, a vector literal, a division by a sum) get no vector form: the scalar
-//! listing stands alone.
+//! listing stands alone. Control laws the algebra cannot substitute into the
+//! rates (`sign`, `sqrt`, `unit(cross(f, sigma))`) enter the Jacobian blocks
+//! by the chain rule ([`chain`]).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
@@ -19,6 +21,9 @@ use std::fmt::Write;
 use super::spec::{BinOp, Expr, Shape};
 use super::validate::Checked;
 use crate::print::latex_name;
+
+mod blocks;
+mod chain;
 
 /// A scalar factor.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
@@ -128,6 +133,8 @@ enum MLeaf {
     Outer(Leaf, Leaf),
     /// `[q x]`, the matrix of `w -> q x w`.
     Skew(String),
+    /// `I - x x^T/|x|^2`, with the name of `unit(x)` if the model has one.
+    Projector(String, Option<String>),
 }
 
 /// A sum of coefficients times matrix leaves.
@@ -190,21 +197,34 @@ fn leaf_text(l: &Leaf) -> String {
     }
 }
 
-fn msum_text(m: &MSum) -> String {
+fn mleaf_text(leaf: &MLeaf) -> String {
+    match leaf {
+        MLeaf::Identity => "I".to_string(),
+        MLeaf::Outer(a, b) if tex() => format!("{}\\, {}^{{T}}", leaf_text(a), leaf_text(b)),
+        MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
+        MLeaf::Skew(q) if tex() => format!("[{}]_{{\\times}}", name_text(q)),
+        MLeaf::Skew(q) => format!("[{q} x]"),
+        MLeaf::Projector(_, Some(hat)) if tex() => {
+            format!("\\left(I - {0}\\, {0}^{{T}}\\right)", name_text(hat))
+        }
+        MLeaf::Projector(x, None) if tex() => format!(
+            "\\left(I - \\frac{{{0}\\, {0}^{{T}}}}{{\\lvert {0}\\rvert^{{2}}}}\\right)",
+            name_text(x)
+        ),
+        MLeaf::Projector(_, Some(hat)) => format!("(I - {hat} {hat}^T)"),
+        MLeaf::Projector(x, None) => format!("(I - {x} {x}^T/|{x}|^2)"),
+    }
+}
+
+fn msum_terms(m: &MSum) -> Vec<(bool, String)> {
     let mut terms = Vec::new();
     for (p, leaf) in &m.0 {
-        let l = match leaf {
-            MLeaf::Identity => "I".to_string(),
-            MLeaf::Outer(a, b) if tex() => format!("{}\\, {}^{{T}}", leaf_text(a), leaf_text(b)),
-            MLeaf::Outer(a, b) => format!("{} {}^T", leaf_text(a), leaf_text(b)),
-            MLeaf::Skew(q) if tex() => format!("[{}]_{{\\times}}", name_text(q)),
-            MLeaf::Skew(q) => format!("[{q} x]"),
-        };
+        let l = mleaf_text(leaf);
         for (c, mono) in &p.0 {
             terms.push(term_text(*c, mono, Some(&l)));
         }
     }
-    join_terms(terms)
+    terms
 }
 
 /// Converts the model's expressions, `let`s inlined.
@@ -520,7 +540,7 @@ fn poly_text(p: &Poly) -> String {
     join_terms(p.0.iter().map(|(c, m)| term_text(*c, m, None)).collect())
 }
 
-fn vsum_text(v: &VSum) -> String {
+fn vsum_terms(v: &VSum) -> Vec<(bool, String)> {
     let mut terms = Vec::new();
     for (p, leaf) in &v.0 {
         let l = leaf_text(leaf);
@@ -528,7 +548,11 @@ fn vsum_text(v: &VSum) -> String {
             terms.push(term_text(*c, m, Some(&l)));
         }
     }
-    join_terms(terms)
+    terms
+}
+
+fn vsum_text(v: &VSum) -> String {
+    join_terms(vsum_terms(v))
 }
 
 /// The vector-form sections of the audit, as text and as LaTeX.
@@ -580,7 +604,13 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
                 Value::S(p) => Some(poly_text(&p)),
             };
             let closed = Converter { m, closed: true };
-            let plain = law(&closed)?;
+            let Some(plain) = law(&closed) else {
+                // Outside the polynomial algebra (`sign`, `sqrt`, a unit
+                // vector of a cross product): the law as declared, in the
+                // same notation.
+                let (plain, tex) = chain::Chain::new(m).law_text(c.value);
+                return Some((c.name.text.clone(), plain, tex));
+            };
             let tex = in_latex(|| law(&closed))?;
             Some((c.name.text.clone(), plain, tex))
         })
@@ -596,180 +626,47 @@ pub fn vector_form(m: &Checked) -> Option<VectorForm> {
     }
     let _ = writeln!(
         text,
-        "  (|v| is the norm of v, (u . w) the dot product, (p x q) the cross product)"
+        "  (|v| is the norm of v, unit(v) = v/|v|, (u . w) the dot product, (p x q) the cross product)"
     );
-    if let Some(blocks) = jacobian_blocks(m) {
-        text.push_str("\nClosed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+    if let Some(blocks) = blocks::jacobian_blocks(m) {
+        if blocks.chained {
+            text.push_str("\nClosed-loop Jacobian by blocks, the control laws entering by the chain rule through d(u)/d(y) (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        } else {
+            text.push_str("\nClosed-loop Jacobian by blocks, control laws substituted (I the identity, a b^T an outer product, [q x] the matrix of w -> q x w):\n");
+        }
         latex.push_str(
             "Closed-loop Jacobian by blocks ($[q]_\\times w = q \\times w$):\n\\begin{align*}\n",
         );
-        for (row, var, plain, tex) in blocks {
+        for (row, var, plain, tex) in &blocks.laws {
+            let _ = writeln!(text, "  d({row})/d({var}) = {plain}");
+            let _ = writeln!(
+                latex,
+                "\\frac{{\\partial {}}}{{\\partial {}}} &= {tex} \\\\",
+                latex_name(row),
+                latex_name(var)
+            );
+        }
+        for control in &blocks.piecewise_constant {
+            let _ = writeln!(
+                text,
+                "  d({control})/d(y) = 0 for every y (sign is piecewise constant; a switching function marks its jumps)"
+            );
+            let _ = writeln!(
+                latex,
+                "\\frac{{\\partial {}}}{{\\partial y}} &= 0 \\quad \\text{{(sign is piecewise constant)}} \\\\",
+                latex_name(control)
+            );
+        }
+        for (row, var, plain, tex) in &blocks.rows {
             let _ = writeln!(text, "  d({row}')/d({var}) = {plain}");
             let _ = writeln!(
                 latex,
                 "\\frac{{\\partial \\dot{{{}}}}}{{\\partial {}}} &= {tex} \\\\",
-                latex_name(&row),
-                latex_name(&var)
+                latex_name(row),
+                latex_name(var)
             );
         }
         latex.push_str("\\end{align*}\n");
     }
     Some(VectorForm { text, latex })
-}
-
-/// The closed-loop Jacobian by blocks, `d(v')/d(lambda) = ...`: the rates with
-/// the controls held fixed, then the laws substituted into the rates (not into
-/// H, whose derivative would gain `dH/du du/dx`), differentiated by block.
-fn jacobian_blocks(m: &Checked) -> Option<Vec<(String, String, String, String)>> {
-    let conv = Converter { m, closed: true };
-    let Value::S(h_open) = (Converter { m, closed: false }).value(m.hamiltonian)? else {
-        return None;
-    };
-    for c in &m.controls {
-        conv.value(c.value)?;
-    }
-    let substitute = |v: Value| -> Option<Value> {
-        Some(match v {
-            Value::S(p) => Value::S(subst_poly(&p, &conv)?),
-            Value::V(s) => Value::V(subst_vsum(&s, &conv)?),
-        })
-    };
-    let mut vars: Vec<(String, Shape)> = Vec::new();
-    let mut rates: Vec<(String, Value)> = Vec::new();
-    for s in &m.states {
-        vars.push((s.name.text.clone(), s.shape));
-        let open = match s.shape {
-            Shape::Vector3 => Value::V(grad(&h_open, &s.costate.text)),
-            Shape::Scalar => Value::S(derivative(&h_open, &s.costate.text)),
-        };
-        rates.push((s.name.text.clone(), substitute(open)?));
-    }
-    for s in &m.states {
-        vars.push((s.costate.text.clone(), s.shape));
-        let open = match s.shape {
-            Shape::Vector3 => Value::V(grad(&h_open, &s.name.text).scale(&Poly::constant(-1.0))),
-            Shape::Scalar => Value::S(derivative(&h_open, &s.name.text).scale(-1.0)),
-        };
-        rates.push((s.costate.text.clone(), substitute(open)?));
-    }
-    let block = |rate: &Value, var: &str, shape: Shape| match (rate, shape) {
-        (Value::V(v), Shape::Vector3) => msum_text(&jacobian(v, var)),
-        (Value::V(v), Shape::Scalar) => vsum_text(&vderivative(v, var)),
-        (Value::S(p), Shape::Vector3) => {
-            let g = vsum_text(&grad(p, var));
-            match (g.as_str(), tex()) {
-                ("0", _) => g,
-                (_, true) => format!("\\left({g}\\right)^{{T}}"),
-                (_, false) => format!("({g})^T"),
-            }
-        }
-        (Value::S(p), Shape::Scalar) => poly_text(&derivative(p, var)),
-    };
-    let mut out = Vec::new();
-    for (row, rate) in &rates {
-        for (var, shape) in &vars {
-            let plain = block(rate, var, *shape);
-            if plain != "0" {
-                let tex = in_latex(|| block(rate, var, *shape));
-                out.push((row.clone(), var.clone(), plain, tex));
-            }
-        }
-    }
-    Some(out)
-}
-
-/// The value of control `name` under its law, if `name` is a control.
-fn law(conv: &Converter, name: &str) -> Option<Option<Value>> {
-    let c = conv.m.controls.iter().find(|c| c.name.text == name)?;
-    Some(conv.value(c.value))
-}
-
-/// A named leaf, or the law of the control it names.
-fn leaf_value(conv: &Converter, n: &str) -> Option<VSum> {
-    match law(conv, n) {
-        Some(Some(Value::V(v))) => Some(v),
-        Some(_) => None,
-        None => Some(VSum(vec![(Poly::constant(1.0), Leaf::Name(n.to_owned()))])),
-    }
-}
-
-fn subst_monomial(c: f64, m: &Monomial, conv: &Converter) -> Option<Poly> {
-    let mut out = Poly::constant(c);
-    for (a, e) in m {
-        let factor = match a {
-            Atom::Name(n) => match law(conv, n) {
-                Some(Some(Value::S(p))) => p,
-                Some(_) => return None,
-                None => Poly::atom(a.clone()),
-            },
-            Atom::Norm(v) => match law(conv, v) {
-                Some(_) => return None,
-                None => Poly::atom(a.clone()),
-            },
-            Atom::Dot(u, w) => {
-                if law(conv, u).is_none() && law(conv, w).is_none() {
-                    Poly::atom(a.clone())
-                } else {
-                    dot(&leaf_value(conv, u)?, &leaf_value(conv, w)?)?
-                }
-            }
-            Atom::Triple(z, p, q) => {
-                if [z, p, q].iter().any(|n| law(conv, n).is_some()) {
-                    return None;
-                }
-                Poly::atom(a.clone())
-            }
-        };
-        out = out.mul(&factor.powi(*e)?);
-    }
-    Some(out)
-}
-
-fn subst_poly(p: &Poly, conv: &Converter) -> Option<Poly> {
-    let mut out = Poly::default();
-    for (c, m) in &p.0 {
-        out = out.add(&subst_monomial(*c, m, conv)?);
-    }
-    Some(out)
-}
-
-fn subst_vsum(v: &VSum, conv: &Converter) -> Option<VSum> {
-    let mut out = VSum::default();
-    for (p, leaf) in &v.0 {
-        let p = subst_poly(p, conv)?;
-        let l = match leaf {
-            Leaf::Name(n) => leaf_value(conv, n)?,
-            Leaf::Cross(a, b) => {
-                if law(conv, a).is_some() || law(conv, b).is_some() {
-                    return None;
-                }
-                VSum(vec![(Poly::constant(1.0), leaf.clone())])
-            }
-        };
-        out = out.add(&l.scale(&p));
-    }
-    Some(out)
-}
-
-/// `u . w` of two vector sums of named leaves.
-fn dot(u: &VSum, w: &VSum) -> Option<Poly> {
-    let mut out = Poly::default();
-    for (a, lu) in &u.0 {
-        for (b, lw) in &w.0 {
-            let atom = match (lu, lw) {
-                // x . x = |x|^2
-                (Leaf::Name(x), Leaf::Name(y)) if x == y => {
-                    out = out.add(&a.mul(b).mul(&Poly::atom(Atom::Norm(x.clone())).powi(2)?));
-                    continue;
-                }
-                (Leaf::Name(x), Leaf::Name(y)) => {
-                    let (x, y) = if x <= y { (x, y) } else { (y, x) };
-                    Atom::Dot(x.clone(), y.clone())
-                }
-                _ => return None,
-            };
-            out = out.add(&a.mul(b).mul(&Poly::atom(atom)));
-        }
-    }
-    Some(out)
 }
