@@ -227,15 +227,7 @@ impl Mission {
                         let mut z = vec![0.0; plan.unknowns.len()];
                         z[..plan.n_declared].copy_from_slice(g);
                         plan.start_multipliers(&mut z);
-                        let (mut out, mut zf) = mission.solve_once(&plan, Some(&z), opts);
-                        if !out.converged && opts.newton.max_step.is_infinite() {
-                            let mut bounded = opts.clone();
-                            bounded.newton.max_step = 1.0;
-                            let (o2, z2) = mission.solve_once(&plan, Some(&z), &bounded);
-                            if o2.converged {
-                                (out, zf) = (o2, z2);
-                            }
-                        }
+                        let (out, zf) = mission.solve_globalized(&plan, Some(&z), opts);
                         let start = Start {
                             guess: g.clone(),
                             converged: out.converged,

@@ -128,6 +128,29 @@ impl Mission {
         (outcome, report.x)
     }
 
+    /// [`Mission::solve_once`], and when that fails with an unbounded step,
+    /// once more with the scaled step capped at 1: a full Newton step from a
+    /// poor guess can leave the basin (same iteration limit).
+    pub(crate) fn solve_globalized(
+        &self,
+        plan: &Plan,
+        warm: Option<&[f64]>,
+        opts: &SolveOptions,
+    ) -> (Outcome, Vec<f64>) {
+        let (o, z) = self.solve_once(plan, warm, opts);
+        if o.converged || !opts.newton.max_step.is_infinite() {
+            return (o, z);
+        }
+        let mut bounded = opts.clone();
+        bounded.newton.max_step = 1.0;
+        let (o2, z2) = self.solve_once(plan, warm, &bounded);
+        if o2.converged {
+            (o2, z2)
+        } else {
+            (o, z)
+        }
+    }
+
     /// Solves: directly, then (when that fails and the mission declares where
     /// to start) by continuation; or along the explicit continuation of
     /// `opts`. Figures and the table are those of the last point reached.
@@ -139,18 +162,7 @@ impl Mission {
             Some((name, from, to)) => self.continue_along(name, *from, *to, opts)?,
             None => {
                 let plan = self.plan()?;
-                let (mut o, mut z) = self.solve_once(&plan, None, opts);
-                if !o.converged && opts.newton.max_step.is_infinite() {
-                    // Globalization: a full Newton step from a poor guess can
-                    // leave the basin; retry with a trust bound on the scaled
-                    // step (same iteration limit).
-                    let mut bounded = opts.clone();
-                    bounded.newton.max_step = 1.0;
-                    let (o2, z2) = self.solve_once(&plan, None, &bounded);
-                    if o2.converged {
-                        (o, z) = (o2, z2);
-                    }
-                }
+                let (o, z) = self.solve_globalized(&plan, None, opts);
                 match (&self.spec.continuation, o.converged, opts.auto_continue) {
                     (Some(c), false, true)
                         if self.settings.get(c.setting.get_ref()) != Some(c.from) =>
