@@ -10,6 +10,8 @@
 use proc_macro::TokenStream;
 use proc_macro2::TokenTree;
 
+mod transformation;
+
 /// Declare a model by its Hamiltonian; derive and emit everything else.
 ///
 /// # Example
@@ -183,14 +185,28 @@ pub fn hamiltonian(input: TokenStream) -> TokenStream {
 
 fn expand(input: TokenStream) -> TokenStream {
     let started = std::time::Instant::now();
-    let parsed = match syn::parse::<costate_codegen::model::parse::Parsed>(input) {
-        Ok(p) => p.0,
+    let input = proc_macro2::TokenStream::from(input);
+    let parsed = match syn::parse2::<transformation::Invocation>(input.clone()) {
+        Ok(p) => p,
         Err(e) => return e.to_compile_error().into(),
     };
+    let (parsed, handed_over) = match parsed {
+        transformation::Invocation::Model(m) => (m, false),
+        transformation::Invocation::WithSource(m) => (m, true),
+    };
+    if !handed_over {
+        // A transformation needs its source's declaration: ask the source's
+        // macro to hand it over (it calls this macro again with both).
+        if let Some(t) = costate_codegen::model::transform::transformation(&parsed) {
+            return transformation::ask_source(t, input).into();
+        }
+    }
+    let export = transformation::export(&parsed, &input);
     match costate_codegen::model::expand(&parsed) {
         Ok(mut tokens) => {
             let micros = u64::try_from(started.elapsed().as_micros()).unwrap_or(u64::MAX);
             let ty = &parsed.type_name;
+            tokens.extend(export);
             tokens.extend(quote::quote! {
                 impl #ty {
                     /// Wall-clock time this model's `hamiltonian!` expansion took

@@ -14,12 +14,14 @@ pub mod lanes;
 pub mod model;
 pub mod newton;
 pub mod shooting;
+pub mod transformation;
 pub mod variational;
 
 pub use model::{
     ControlInfo, DualModel, FunctionInfo, FunctionKind, Model, ParamInfo, ParamKind, Shape,
     StateInfo,
 };
+pub use transformation::{DualTransformation, Transformation};
 
 /// Re-exported so that generated code and generated checks need no direct dependency.
 pub use num_dual;

@@ -373,7 +373,9 @@ fn binary(op: BinOp, lhs: Expr, rhs: Expr) -> Expr {
 
 /// Graph nodes back to declarations: a node used more than once becomes a
 /// `let`, so the written expression is as large as the graph, not its tree.
-struct Writer<'g> {
+pub(super) struct Writer<'g> {
+    /// Prefix of the shared subexpressions' names.
+    prefix: &'static str,
     g: &'g Graph,
     done: HashMap<ExprId, Expr>,
     lets: Vec<Decl>,
@@ -383,8 +385,14 @@ struct Writer<'g> {
 }
 
 impl<'g> Writer<'g> {
-    fn new(g: &'g mut Graph) -> Self {
+    pub(super) fn new(g: &'g mut Graph) -> Self {
+        Self::with_prefix(g, "br")
+    }
+
+    /// Shared subexpressions are named `prefix0`, `prefix1`, ...
+    pub(super) fn with_prefix(g: &'g Graph, prefix: &'static str) -> Self {
         Writer {
+            prefix,
             g,
             done: HashMap::new(),
             lets: Vec::new(),
@@ -393,7 +401,7 @@ impl<'g> Writer<'g> {
         }
     }
 
-    fn lets(&mut self) -> Vec<Decl> {
+    pub(super) fn lets(&mut self) -> Vec<Decl> {
         self.taken += self.lets.len();
         std::mem::take(&mut self.lets)
     }
@@ -406,7 +414,7 @@ impl<'g> Writer<'g> {
         }
     }
 
-    fn expr(&mut self, root: ExprId) -> Expr {
+    pub(super) fn expr(&mut self, root: ExprId) -> Expr {
         let order = self.g.reachable(&[root]);
         for &e in &order {
             for c in Self::children(self.g.node(e)) {
@@ -462,7 +470,7 @@ impl<'g> Writer<'g> {
                 && !matches!(self.g.node(e), Node::Const(_) | Node::Sym(_));
             let x = if shared {
                 let name = Name::new(
-                    format!("br{}", self.lets.len() + self.taken),
+                    format!("{}{}", self.prefix, self.lets.len() + self.taken),
                     Span::call_site(),
                 );
                 self.lets.push(Decl::Let {

@@ -45,6 +45,7 @@ pub mod parse;
 mod shapes;
 pub mod spec;
 pub mod transcription;
+pub mod transform;
 pub mod validate;
 pub mod vector_form;
 
@@ -63,6 +64,16 @@ use proc_macro2::TokenStream;
 /// Runs on a deep stack ([`deep`]).
 pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
     deep::with_deep_stack(|| {
+        if transform::transformation(spec).is_some() {
+            let t = transform::expand(spec)?;
+            let checked = validate::validate(&t.spec)?;
+            let derived = derive::derive(&checked);
+            let mut audit = audit::audit(&checked, &derived);
+            audit.text.push_str(&t.audit);
+            let mut out = emit::emit(&checked, &derived, &audit);
+            out.extend(t.maps);
+            return Ok(out);
+        }
         if affine::has_affine(spec) {
             let mut out = TokenStream::new();
             for s in affine::expand(spec)? {
@@ -86,6 +97,12 @@ fn expand_here(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
 /// ([`deep`]).
 pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {
     deep::with_deep_stack(|| {
+        if transform::transformation(spec).is_some() {
+            let t = transform::expand(spec)?;
+            let (d, mut audit) = derive_audit_here(&t.spec)?;
+            audit.text.push_str(&t.audit);
+            return Ok((d, audit));
+        }
         if affine::has_affine(spec) {
             let specs = affine::expand(spec)?;
             return derive_audit_here(&specs[0]);

@@ -14,7 +14,7 @@ use syn::parse::{Parse, ParseStream};
 use syn::{bracketed, parenthesized, Attribute, Ident, LitFloat, LitInt, LitStr, Token};
 
 /// The statement keywords, for "expected one of" messages.
-const KEYWORDS: &str = "`independent`, `param`, `input`, `state`, `let`, `control`, `constraint`, `hamiltonian`, `boundary`, `switching` or `sample`";
+const KEYWORDS: &str = "`independent`, `param`, `input`, `state`, `let`, `control`, `constraint`, `hamiltonian`, `boundary`, `switching`, `sample`, `export` or `transformation`";
 
 pub struct Parsed(pub ModelSpec);
 
@@ -98,14 +98,14 @@ impl Parse for Parsed {
     }
 }
 
-fn semicolon(input: ParseStream, what: &str) -> syn::Result<()> {
+pub(super) fn semicolon(input: ParseStream, what: &str) -> syn::Result<()> {
     input
         .parse::<Token![;]>()
         .map(|_| ())
         .map_err(|e| syn::Error::new(e.span(), format!("expected `;` to end {what}")))
 }
 
-fn name(ident: &Ident) -> Name {
+pub(super) fn name(ident: &Ident) -> Name {
     Name::new(ident.to_string(), ident.span())
 }
 
@@ -138,7 +138,7 @@ fn optional_shape(input: ParseStream) -> syn::Result<Option<(Shape, Loc)>> {
     }
 }
 
-fn declared_name(input: ParseStream, what: &str) -> syn::Result<Ident> {
+pub(super) fn declared_name(input: ParseStream, what: &str) -> syn::Result<Ident> {
     input
         .parse()
         .map_err(|e| syn::Error::new(e.span(), format!("expected the name of the {what}")))
@@ -304,6 +304,26 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
             }
             semicolon(input, "the `sample` line")?;
         }
+        "export" => {
+            let what: Ident = input.parse().map_err(|e| {
+                syn::Error::new(e.span(), "expected `export source;`")
+            })?;
+            if what != "source" {
+                return Err(syn::Error::new(
+                    what.span(),
+                    format!("expected `export source;`, found `export {what}`"),
+                ));
+            }
+            semicolon(input, "the `export source` line")?;
+            decls.push(Decl::ExportSource {
+                keyword: Loc::at(kw.span()),
+            });
+        }
+        "transformation" => {
+            decls.push(Decl::Transformation(Box::new(super::transform::parse::transformation(
+                input, &kw,
+            )?)));
+        }
         "model" => {
             return Err(syn::Error::new(
                 kw.span(),
@@ -320,7 +340,7 @@ fn statement(input: ParseStream, decls: &mut Vec<Decl>) -> syn::Result<()> {
     Ok(())
 }
 
-fn equals(input: ParseStream, after: &Ident) -> syn::Result<()> {
+pub(super) fn equals(input: ParseStream, after: &Ident) -> syn::Result<()> {
     input
         .parse::<Token![=]>()
         .map(|_| ())
@@ -379,7 +399,7 @@ fn count_node(span: Span) -> syn::Result<()> {
 
 /// A whole expression (the value of a declaration, an end of a sample range):
 /// the node count starts again from zero.
-fn expr(input: ParseStream) -> syn::Result<Expr> {
+pub(super) fn expr(input: ParseStream) -> syn::Result<Expr> {
     NODES.with(|n| n.set(0));
     let e = super::deep::with_deep_stack(|| sub_expr(input));
     NODES.with(|n| n.set(0));
@@ -405,8 +425,27 @@ fn sub_expr(input: ParseStream) -> syn::Result<Expr> {
     }
 }
 
+thread_local! {
+    /// Set while a transformation's `require` line is read, where `>` and `<`
+    /// end the operands.
+    static COMPARISON: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Parses an operand of a requirement: `>` and `<` end it.
+pub(super) fn comparison_operand(input: ParseStream) -> syn::Result<Expr> {
+    COMPARISON.with(|c| c.set(true));
+    let e = expr(input);
+    COMPARISON.with(|c| c.set(false));
+    e
+}
+
 /// Comparisons and logical operators after an operand: the DSL has no booleans.
 fn unsupported_operator(input: ParseStream) -> syn::Result<()> {
+    if COMPARISON.with(|c| c.get())
+        && ((input.peek(Token![<]) && !input.peek(Token![<=])) || (input.peek(Token![>]) && !input.peek(Token![>=])))
+    {
+        return Ok(());
+    }
     let op = if input.peek(Token![==]) {
         "=="
     } else if input.peek(Token![!=]) {
@@ -793,6 +832,8 @@ mod tests {
                 Decl::Sample(_) => "sample",
                 Decl::AffineControl { .. } => "bounded control",
                 Decl::Constraint { .. } => "constraint",
+                Decl::ExportSource { .. } => "export",
+                Decl::Transformation(_) => "transformation",
             })
             .collect();
         assert_eq!(

@@ -205,6 +205,59 @@ pub enum Decl {
     /// `constraint vmax = v - 0.1;`: a state constraint `value <= 0` (order
     /// one: the affine control appears in its time derivative).
     Constraint { name: Name, value: Expr },
+    /// `export source;`: the macro also emits `<name>_source!`, through which
+    /// another model can be declared as a transformation of this one.
+    ExportSource { keyword: Loc },
+    /// `transformation of source { ... }`: the model is a declared change of
+    /// variables of another (see [`super::transform`]).
+    Transformation(Box<Transformation>),
+}
+
+/// `lhs > rhs` or `lhs < rhs` in a transformation's `require` line.
+#[derive(Debug, Clone)]
+pub struct Requirement {
+    pub lhs: Expr,
+    /// `true` for `>`, `false` for `<`.
+    pub greater: bool,
+    pub rhs: Expr,
+}
+
+impl Requirement {
+    /// The requirement as written, for the refusal message.
+    pub fn text(&self) -> String {
+        format!("{} {} {}", self.lhs, if self.greater { ">" } else { "<" }, self.rhs)
+    }
+}
+
+/// One side of a transformation: definitions of the other side's
+/// coordinates (`z = 1/(r*u_theta);`), lets, and domain requirements.
+#[derive(Debug, Clone, Default)]
+pub struct MapSide {
+    pub definitions: Vec<(Name, Expr)>,
+    pub lets: Vec<(Name, Expr)>,
+    pub requires: Vec<Requirement>,
+}
+
+/// `transformation of polar_veubeke in crate::polar::polar_veubeke { ... }`.
+#[derive(Debug, Clone)]
+pub struct Transformation {
+    pub keyword: Loc,
+    /// The source model's registered name.
+    pub source_name: Name,
+    /// The module that declares the source (`in PATH`), when not in scope.
+    pub path: Option<proc_macro2::TokenStream>,
+    /// The source model, handed over by its `<name>_source!` macro.
+    pub source: Option<Box<ModelSpec>>,
+    /// `independent phi = c*ln(mu);`: the new independent variable in the old variables.
+    pub independent: Option<(Name, Expr)>,
+    /// `param xi = 1;`: source parameters fixed by the transformation.
+    pub fixed: Vec<(Name, Expr)>,
+    /// `state z -> lam_z, ...;`: the new states and their costates.
+    pub states: Vec<(Name, Option<Name>)>,
+    /// The new coordinates in the old variables.
+    pub forward: MapSide,
+    /// `inverse { ... }`: the old coordinates in the new variables.
+    pub inverse: Option<(Loc, MapSide)>,
 }
 
 /// A whole model as parsed.

@@ -222,6 +222,15 @@ pub fn validate(spec: &ModelSpec) -> Result<Checked<'_>, Vec<ModelError>> {
                 });
             }
             Decl::Sample(s) => sample_decls.push(s),
+            // Only the macro reads it (it emits the source macro).
+            Decl::ExportSource { .. } => {}
+            // Rewritten into an ordinary model by `transform` before checking.
+            Decl::Transformation(t) => {
+                errors.push(ModelError::new(
+                    t.keyword,
+                    "a transformation is expanded before this check; this is a bug of the generator",
+                ));
+            }
             // Rewritten into ordinary declarations by `affine` before checking.
             Decl::AffineControl { name, .. } | Decl::Constraint { name, .. } => {
                 errors.push(ModelError::new(

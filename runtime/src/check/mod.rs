@@ -24,9 +24,11 @@
 
 mod compare;
 mod points;
+mod transformation;
 
 pub use compare::{close, Mismatch, ABS_FLOOR, REL_TOL};
-pub use points::{sample_points, Point, Ranges};
+pub use points::{sample_points, sample_values, Point, Ranges};
+pub use transformation::{transformation_jacobians, transformation_round_trip};
 
 use crate::model::DualModel;
 use num_dual::Dual64;

@@ -87,3 +87,24 @@ pub fn sample_points<M: Model + ?Sized>(
         })
         .collect()
 }
+
+/// `count` draws of `(independent, y, p)` with `ny` and `np` slots, for
+/// checks of things that are not models (the maps of a transformation).
+pub fn sample_values(
+    ranges: &Ranges,
+    ny: usize,
+    np: usize,
+    count: usize,
+    seed: u64,
+) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
+    let mut rng = SplitMix(seed);
+    let slot = |r: &[(f64, f64)], i: usize| r.get(i).copied().unwrap_or(Ranges::DEFAULT);
+    (0..count)
+        .map(|_| {
+            let t = rng.draw(ranges.independent);
+            let y = (0..ny).map(|i| rng.draw(slot(ranges.y, i))).collect();
+            let p = (0..np).map(|i| rng.draw(slot(ranges.p, i))).collect();
+            (t, y, p)
+        })
+        .collect()
+}
