@@ -54,7 +54,11 @@ pub fn ask_source(t: &Transformation, input: TokenStream) -> TokenStream {
 
 /// The source macro, when the model says `export source;`.
 pub fn export(spec: &ModelSpec, input: &TokenStream) -> TokenStream {
-    if !spec.decls.iter().any(|d| matches!(d, Decl::ExportSource { .. })) {
+    if !spec
+        .decls
+        .iter()
+        .any(|d| matches!(d, Decl::ExportSource { .. }))
+    {
         return TokenStream::new();
     }
     let name = Ident::new(&format!("{}_source", spec.name), spec.type_name.span());

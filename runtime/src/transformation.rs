@@ -79,9 +79,13 @@ fn check_sizes(tr: &dyn Transformation, z: &[f64], p: &[f64], np: usize) -> Resu
 
 /// The names of a point's values, for messages (`order` of the model, after the independent variable).
 fn first_bad(out: &[f64], names: &[&str]) -> Option<String> {
-    out.iter()
-        .position(|v| !v.is_finite())
-        .map(|i| format!("the image's {} is not finite ({})", names.get(i).copied().unwrap_or("value"), out[i]))
+    out.iter().position(|v| !v.is_finite()).map(|i| {
+        format!(
+            "the image's {} is not finite ({})",
+            names.get(i).copied().unwrap_or("value"),
+            out[i]
+        )
+    })
 }
 
 /// Source point to target point, refused outside the declared domain, when
@@ -108,7 +112,10 @@ pub fn map_forward(
     let mut back = vec![0.0; tr.dim()];
     tr.backward(&out, &q, &mut back);
     if !agree(&back, z) {
-        return Err("the transformation is singular here: mapping the image back does not return the point".into());
+        return Err(
+            "the transformation is singular here: mapping the image back does not return the point"
+                .into(),
+        );
     }
     Ok(MappedPoint { z: out, p: q })
 }
@@ -132,12 +139,17 @@ pub fn map_backward(
         return Err(why);
     }
     if let Some(why) = tr.forward_refusal(&out, &p) {
-        return Err(format!("the image is outside the transformation's domain: {why}"));
+        return Err(format!(
+            "the image is outside the transformation's domain: {why}"
+        ));
     }
     let mut again = vec![0.0; tr.dim()];
     tr.forward(&out, &p, &mut again);
     if !agree(&again, z) {
-        return Err("the transformation is singular here: mapping the image back does not return the point".into());
+        return Err(
+            "the transformation is singular here: mapping the image back does not return the point"
+                .into(),
+        );
     }
     Ok(MappedPoint { z: out, p })
 }

@@ -7,3 +7,8 @@ pub mod polar_cartesian;
 pub mod tm_x67886;
 pub mod tn_d5117;
 pub mod vec3;
+
+/// Models kept as references for generated ones.
+pub mod fixtures {
+    pub mod orbital_veubeke_hand;
+}

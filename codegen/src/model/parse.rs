@@ -442,7 +442,8 @@ pub(super) fn comparison_operand(input: ParseStream) -> syn::Result<Expr> {
 /// Comparisons and logical operators after an operand: the DSL has no booleans.
 fn unsupported_operator(input: ParseStream) -> syn::Result<()> {
     if COMPARISON.with(|c| c.get())
-        && ((input.peek(Token![<]) && !input.peek(Token![<=])) || (input.peek(Token![>]) && !input.peek(Token![>=])))
+        && ((input.peek(Token![<]) && !input.peek(Token![<=]))
+            || (input.peek(Token![>]) && !input.peek(Token![>=])))
     {
         return Ok(());
     }

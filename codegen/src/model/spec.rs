@@ -225,7 +225,12 @@ pub struct Requirement {
 impl Requirement {
     /// The requirement as written, for the refusal message.
     pub fn text(&self) -> String {
-        format!("{} {} {}", self.lhs, if self.greater { ">" } else { "<" }, self.rhs)
+        format!(
+            "{} {} {}",
+            self.lhs,
+            if self.greater { ">" } else { "<" },
+            self.rhs
+        )
     }
 }
 

@@ -46,6 +46,8 @@ hamiltonian! {
     /// parameters z (1.1), A and B (1.3) are boundary functions, so that a polar
     /// arc can be handed to the orbital formulation (`orbital_veubeke`).
     model PolarVeubeke = "polar_veubeke";
+    // `orbital_veubeke` is declared as a transformation of this model.
+    export source;
     independent t;
     param a, c, xi;
     state r -> lam_r, theta -> lam_theta, u_r -> lam_ur, u_theta -> lam_utheta, mu -> lam_mu;

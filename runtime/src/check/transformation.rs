@@ -13,9 +13,14 @@ fn label(z: &[f64], p: &[f64]) -> String {
 }
 
 /// Source points drawn from `ranges` (those of the source model), with the
-/// refused ones left out.
-fn points<T: Transformation>(tr: &T, ranges: &Ranges) -> Vec<(Vec<f64>, Vec<f64>)> {
-    sample_values(ranges, tr.dim() - 1, tr.source_params(), POINTS, SEED)
+/// refused ones left out; an error when every one is refused (the check
+/// would check nothing).
+fn points<T: Transformation>(
+    tr: &T,
+    ranges: &Ranges,
+    check: &'static str,
+) -> Result<Vec<(Vec<f64>, Vec<f64>)>, Mismatch> {
+    let pts: Vec<_> = sample_values(ranges, tr.dim() - 1, tr.source_params(), POINTS, SEED)
         .into_iter()
         .map(|(t, y, p)| {
             let mut z = vec![t];
@@ -23,7 +28,18 @@ fn points<T: Transformation>(tr: &T, ranges: &Ranges) -> Vec<(Vec<f64>, Vec<f64>
             (z, p)
         })
         .filter(|(z, p)| tr.forward_refusal(z, p).is_none())
-        .collect()
+        .collect();
+    if pts.is_empty() {
+        return Err(Mismatch {
+            model: tr.target(),
+            check,
+            entry: "sample points".into(),
+            value: 0.0,
+            expected: POINTS as f64,
+            point: "every sample point was refused by the transformation's requirements: give the source sample ranges inside them".into(),
+        });
+    }
+    Ok(pts)
 }
 
 fn jacobian_against_duals(
@@ -41,7 +57,13 @@ fn jacobian_against_duals(
         let zd: Vec<Dual64> = z
             .iter()
             .enumerate()
-            .map(|(i, &v)| if i == col { Dual64::new(v, 1.0) } else { Dual64::from_re(v) })
+            .map(|(i, &v)| {
+                if i == col {
+                    Dual64::new(v, 1.0)
+                } else {
+                    Dual64::from_re(v)
+                }
+            })
             .collect();
         let mut out = vec![Dual64::from_re(0.0); n];
         f(&zd, &pd, &mut out);
@@ -63,38 +85,42 @@ fn jacobian_against_duals(
 }
 
 /// Both Jacobians against dual numbers: at source sample points and at their images.
-pub fn transformation_jacobians<T: DualTransformation>(tr: &T, ranges: &Ranges) -> Result<(), Mismatch> {
+pub fn transformation_jacobians<T: DualTransformation>(
+    tr: &T,
+    ranges: &Ranges,
+) -> Result<(), Mismatch> {
     let n = tr.dim();
-    let pts = points(tr, ranges);
-    if pts.is_empty() {
-        return Err(Mismatch {
-            model: tr.target(),
-            check: "transformation_jacobians",
-            entry: "sample points".into(),
-            value: 0.0,
-            expected: POINTS as f64,
-            point: "every sample point was refused by the transformation's requirements".into(),
-        });
-    }
-    for (z, p) in pts {
+    for (z, p) in points(tr, ranges, "transformation_jacobians")? {
         let mut jac = vec![0.0; n * n];
         tr.forward_jacobian(&z, &p, &mut jac);
-        jacobian_against_duals(tr.target(), "forward_jacobian", &z, &p, &jac, &|a, b, c| tr.forward_dual(a, b, c))?;
+        jacobian_against_duals(tr.target(), "forward_jacobian", &z, &p, &jac, &|a, b, c| {
+            tr.forward_dual(a, b, c)
+        })?;
         let mut w = vec![0.0; n];
         tr.forward(&z, &p, &mut w);
         let mut q = vec![0.0; tr.target_params()];
         tr.forward_params(&p, &mut q);
         tr.backward_jacobian(&w, &q, &mut jac);
-        jacobian_against_duals(tr.target(), "backward_jacobian", &w, &q, &jac, &|a, b, c| tr.backward_dual(a, b, c))?;
+        jacobian_against_duals(
+            tr.target(),
+            "backward_jacobian",
+            &w,
+            &q,
+            &jac,
+            &|a, b, c| tr.backward_dual(a, b, c),
+        )?;
     }
     Ok(())
 }
 
 /// `backward(forward(z)) = z` at source sample points, and the two Jacobians
 /// inverse to each other there.
-pub fn transformation_round_trip<T: Transformation>(tr: &T, ranges: &Ranges) -> Result<(), Mismatch> {
+pub fn transformation_round_trip<T: Transformation>(
+    tr: &T,
+    ranges: &Ranges,
+) -> Result<(), Mismatch> {
     let n = tr.dim();
-    for (z, p) in points(tr, ranges) {
+    for (z, p) in points(tr, ranges, "transformation_round_trip")? {
         let mut w = vec![0.0; n];
         tr.forward(&z, &p, &mut w);
         let mut q = vec![0.0; tr.target_params()];
@@ -135,7 +161,9 @@ pub fn transformation_round_trip<T: Transformation>(tr: &T, ranges: &Ranges) -> 
             for c in 0..n {
                 let prod: f64 = (0..n).map(|k| jb[r * n + k] * jf[k * n + c]).sum();
                 let expected = if r == c { 1.0 } else { 0.0 };
-                let scale = (0..n).map(|k| (jb[r * n + k] * jf[k * n + c]).abs()).fold(1.0, f64::max);
+                let scale = (0..n)
+                    .map(|k| (jb[r * n + k] * jf[k * n + c]).abs())
+                    .fold(1.0, f64::max);
                 if !close(prod, expected, scale) {
                     return Err(Mismatch {
                         model: tr.target(),

@@ -19,7 +19,12 @@ fn lit(i: usize) -> Literal {
 }
 
 /// Straight-line code computing `outs` into `out[i]`, reading symbols through `reads`.
-fn code(der: &Derivation, reads: &HashMap<Sym, TokenStream>, outs: &[ExprId], dual: bool) -> TokenStream {
+fn code(
+    der: &Derivation,
+    reads: &HashMap<Sym, TokenStream>,
+    outs: &[ExprId],
+    dual: bool,
+) -> TokenStream {
     let prog = Program::new(&der.g, outs);
     let read = |s: Sym| reads.get(&s).cloned().unwrap_or_else(|| quote!(f64::NAN));
     let write = |i: usize| {
@@ -48,12 +53,23 @@ fn reads(t: Sym, x: &[Sym], lam: &[Sym], params: &[(Sym, usize)]) -> HashMap<Sym
     m
 }
 
-pub(super) fn emit(mut der: Derivation, source: &ModelSpec, checked: &Checked, target: &ModelSpec) -> TokenStream {
+pub(super) fn emit(
+    mut der: Derivation,
+    source: &ModelSpec,
+    checked: &Checked,
+    target: &ModelSpec,
+) -> TokenStream {
     let dim = 1 + der.old_x.len() * 2;
     let n_src = der.params.len();
-    let kept: Vec<usize> = (0..n_src).filter(|i| !der.fixed.iter().any(|f| f.0 == *i)).collect();
+    let kept: Vec<usize> = (0..n_src)
+        .filter(|i| !der.fixed.iter().any(|f| f.0 == *i))
+        .collect();
     let src_params: Vec<(Sym, usize)> = der.params.iter().copied().zip(0..).collect();
-    let tgt_params: Vec<(Sym, usize)> = kept.iter().enumerate().map(|(k, &i)| (der.params[i], k)).collect();
+    let tgt_params: Vec<(Sym, usize)> = kept
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| (der.params[i], k))
+        .collect();
     let fwd_reads = reads(der.old_t, &der.old_x, &der.old_lam, &src_params);
     let bwd_reads = reads(der.new_s, &der.new_x, &der.new_lam, &tgt_params);
     let mut x_fwd = vec![der.old_t];
@@ -62,8 +78,18 @@ pub(super) fn emit(mut der: Derivation, source: &ModelSpec, checked: &Checked, t
     let mut x_bwd = vec![der.new_s];
     x_bwd.extend(&der.new_x);
     x_bwd.extend(&der.new_lam);
-    let jf: Vec<ExprId> = der.g.jacobian(&der.forward, &x_fwd).into_iter().flatten().collect();
-    let jb: Vec<ExprId> = der.g.jacobian(&der.backward, &x_bwd).into_iter().flatten().collect();
+    let jf: Vec<ExprId> = der
+        .g
+        .jacobian(&der.forward, &x_fwd)
+        .into_iter()
+        .flatten()
+        .collect();
+    let jb: Vec<ExprId> = der
+        .g
+        .jacobian(&der.backward, &x_bwd)
+        .into_iter()
+        .flatten()
+        .collect();
     let der = &der;
 
     let fwd = code(der, &fwd_reads, &der.forward, false);
@@ -72,21 +98,22 @@ pub(super) fn emit(mut der: Derivation, source: &ModelSpec, checked: &Checked, t
     let bwd_jac = code(der, &bwd_reads, &jb, false);
     let fwd_dual = code(der, &fwd_reads, &der.forward, true);
     let bwd_dual = code(der, &bwd_reads, &der.backward, true);
-    let requirement_checks = |reqs: &[(ExprId, String)], reads: &HashMap<Sym, TokenStream>| -> Vec<TokenStream> {
-        reqs.iter()
-            .map(|(e, text)| {
-                let body = code(der, reads, &[*e], false);
-                let msg = format!("the transformation requires {text}");
-                quote! {{
-                    let mut out = [0.0_f64; 1];
-                    #body
-                    if !(out[0] > 0.0) {
-                        return Some(#msg.to_string());
-                    }
-                }}
-            })
-            .collect()
-    };
+    let requirement_checks =
+        |reqs: &[(ExprId, String)], reads: &HashMap<Sym, TokenStream>| -> Vec<TokenStream> {
+            reqs.iter()
+                .map(|(e, text)| {
+                    let body = code(der, reads, &[*e], false);
+                    let msg = format!("the transformation requires {text}");
+                    quote! {{
+                        let mut out = [0.0_f64; 1];
+                        #body
+                        if !(out[0] > 0.0) {
+                            return Some(#msg.to_string());
+                        }
+                    }}
+                })
+                .collect()
+        };
     let fixed_checks = der.fixed.iter().map(|(slot, v, name)| {
         let k = lit(*slot);
         quote! {

@@ -144,7 +144,10 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         ));
     }
     let checked = validate(source).map_err(|es| {
-        let mut e = ModelError::new(t.source_name.loc, format!("the source model `{}` does not check", source.name));
+        let mut e = ModelError::new(
+            t.source_name.loc,
+            format!("the source model `{}` does not check", source.name),
+        );
         for x in es {
             e = e.note(x.loc, x.message);
         }
@@ -158,13 +161,19 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     {
         return Err(err(
             t.source_name.loc,
-            format!("`{}` has 3-vector states or parameters: a transformation maps scalar models only", source.name),
+            format!(
+                "`{}` has 3-vector states or parameters: a transformation maps scalar models only",
+                source.name
+            ),
         ));
     }
     let d = derive(&checked);
     let old_names: Vec<String> = checked.states.iter().map(|s| s.name.text.clone()).collect();
-    let old_costates: Vec<String> =
-        checked.states.iter().map(|s| s.costate.text.clone()).collect();
+    let old_costates: Vec<String> = checked
+        .states
+        .iter()
+        .map(|s| s.costate.text.clone())
+        .collect();
     let old_t_name = checked.independent.text.clone();
     let param_names: Vec<String> = checked.params.iter().map(|p| p.0.text.clone()).collect();
     let n = old_names.len();
@@ -191,9 +200,14 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         };
         Namespace::new("a fixed parameter value (a constant)").check(value)?;
         let v = super::namespace::lower_expr(&mut g, &HashMap::new(), value);
-        let Value::Scalar(v) = v else { unreachable!("checked scalar") };
+        let Value::Scalar(v) = v else {
+            unreachable!("checked scalar")
+        };
         let Some(c) = g.as_const(v) else {
-            return Err(err(value.loc(), "a fixed parameter's value must be a constant number"));
+            return Err(err(
+                value.loc(),
+                "a fixed parameter's value must be a constant number",
+            ));
         };
         fixed.push((slot, c, name.text.clone()));
         fixed_sub.push((params[slot], v));
@@ -222,7 +236,13 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     let mut new_states = Vec::new();
     for (st, co) in &t.states {
         let Some(co) = co else {
-            return Err(err(st.loc, format!("state `{0}` has no costate: write `{0} -> lam_{0}`", st.text)));
+            return Err(err(
+                st.loc,
+                format!(
+                    "state `{0}` has no costate: write `{0} -> lam_{0}`",
+                    st.text
+                ),
+            ));
         };
         if old_costates.contains(&co.text) {
             return Err(err(co.loc, format!("`{}` is a costate of `{}`, which the new model defines from the costate map (a new costate is a combination of the old ones): give the new costate another name", co.text, source.name)));
@@ -234,8 +254,14 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         g.sym_of(e).expect("a symbol")
     };
     let new_s = sym(&mut g, &s_name.text, SymKind::Independent);
-    let new_x: Vec<Sym> = new_states.iter().map(|(s, _)| sym(&mut g, &s.text, SymKind::State)).collect();
-    let new_lam: Vec<Sym> = new_states.iter().map(|(_, c)| sym(&mut g, &c.text, SymKind::Costate)).collect();
+    let new_x: Vec<Sym> = new_states
+        .iter()
+        .map(|(s, _)| sym(&mut g, &s.text, SymKind::State))
+        .collect();
+    let new_lam: Vec<Sym> = new_states
+        .iter()
+        .map(|(_, c)| sym(&mut g, &c.text, SymKind::Costate))
+        .collect();
     let p_s = sym(&mut g, "p_s", SymKind::Costate);
 
     // Forward side: old variables -> new coordinates.
@@ -243,16 +269,25 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     env.insert(old_t_name.clone(), Value::Scalar(g.sym_expr(old_t)));
     for (i, name) in old_names.iter().enumerate() {
         env.insert(name.clone(), Value::Scalar(g.sym_expr(old_x[i])));
-        env.insert(old_costates[i].clone(), Value::Scalar(g.sym_expr(old_lam[i])));
+        env.insert(
+            old_costates[i].clone(),
+            Value::Scalar(g.sym_expr(old_lam[i])),
+        );
     }
     for (i, name) in param_names.iter().enumerate() {
-        let v = fixed_sub.iter().find(|f| f.0 == params[i]).map_or(g.sym_expr(params[i]), |f| f.1);
+        let v = fixed_sub
+            .iter()
+            .find(|f| f.0 == params[i])
+            .map_or(g.sym_expr(params[i]), |f| f.1);
         env.insert(name.clone(), Value::Scalar(v));
     }
     let mut items: Vec<(&Name, &Expr)> = t.forward.lets.iter().map(|(n, e)| (n, e)).collect();
     items.push((s_name, s_def));
     items.extend(t.forward.definitions.iter().map(|(n, e)| (n, e)));
-    let owner = format!("the old variables of `{}` (or the transformation's forward definitions)", source.name);
+    let owner = format!(
+        "the old variables of `{}` (or the transformation's forward definitions)",
+        source.name
+    );
     let fwd = lower_side(&mut g, env, &items, &owner)?;
     let new_names: Vec<&str> = new_states.iter().map(|(s, _)| s.text.as_str()).collect();
     for (n, _) in &t.forward.definitions {
@@ -266,8 +301,18 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     }
     let mut f_of = Vec::new();
     for (st, _) in &new_states {
-        let Some(&v) = fwd.defined.get(&st.text).filter(|_| t.forward.definitions.iter().any(|(n, _)| n.text == st.text)) else {
-            return Err(err(st.loc, format!("the new state `{0}` has no definition in the old variables: add `{0} = ...;`", st.text)));
+        let Some(&v) = fwd
+            .defined
+            .get(&st.text)
+            .filter(|_| t.forward.definitions.iter().any(|(n, _)| n.text == st.text))
+        else {
+            return Err(err(
+                st.loc,
+                format!(
+                    "the new state `{0}` has no definition in the old variables: add `{0} = ...;`",
+                    st.text
+                ),
+            ));
         };
         f_of.push(v);
     }
@@ -284,7 +329,10 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         env.insert(co.text.clone(), Value::Scalar(g.sym_expr(new_lam[i])));
     }
     for (i, name) in param_names.iter().enumerate() {
-        let v = fixed_sub.iter().find(|f| f.0 == params[i]).map_or(g.sym_expr(params[i]), |f| f.1);
+        let v = fixed_sub
+            .iter()
+            .find(|f| f.0 == params[i])
+            .map_or(g.sym_expr(params[i]), |f| f.1);
         env.insert(name.clone(), Value::Scalar(v));
     }
     let mut items: Vec<(&Name, &Expr)> = inverse.lets.iter().map(|(n, e)| (n, e)).collect();
@@ -304,7 +352,12 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     }
     let mut g_of = Vec::new();
     for name in &old_coord_names {
-        let Some(&v) = inverse.definitions.iter().find(|(n, _)| n.text == *name).map(|_| &inv.defined[name]) else {
+        let Some(&v) = inverse
+            .definitions
+            .iter()
+            .find(|(n, _)| n.text == *name)
+            .map(|_| &inv.defined[name])
+        else {
             return Err(err(*inv_loc, format!("the inverse does not define the old coordinate `{name}`: add `{name} = ...;` (in the new variables)")));
         };
         g_of.push(v);
@@ -312,14 +365,24 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     // A new variable may share an old variable's name only when the map
     // leaves it alone both ways: in the new model the name means both.
     let identity = |name: &str| {
-        let fwd_same = t.forward.definitions.iter().chain(std::iter::once(&(s_name.clone(), s_def.clone()))).any(|(n, e)| n.text == name && matches!(e, Expr::Name(m) if m.text == name));
-        let inv_same = inverse.definitions.iter().any(|(n, e)| n.text == name && matches!(e, Expr::Name(m) if m.text == name));
+        let fwd_same = t
+            .forward
+            .definitions
+            .iter()
+            .chain(std::iter::once(&(s_name.clone(), s_def.clone())))
+            .any(|(n, e)| n.text == name && matches!(e, Expr::Name(m) if m.text == name));
+        let inv_same = inverse
+            .definitions
+            .iter()
+            .any(|(n, e)| n.text == name && matches!(e, Expr::Name(m) if m.text == name));
         fwd_same && inv_same
     };
     let mut all_new: Vec<&Name> = new_states.iter().map(|(s, _)| s).collect();
     all_new.push(s_name);
     for nn in &all_new {
-        if (old_coord_names.contains(&nn.text) || old_costates.contains(&nn.text)) && !identity(&nn.text) {
+        if (old_coord_names.contains(&nn.text) || old_costates.contains(&nn.text))
+            && !identity(&nn.text)
+        {
             return Err(err(nn.loc, format!("`{}` is also a variable of `{}` with another value: a new variable may keep an old name only when the transformation leaves it unchanged (`{0} = {0};` both ways); give it another name", nn.text, source.name)));
         }
     }
@@ -427,11 +490,17 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     }
     decls.extend(fixed_decls);
     for (n, e) in &inverse.lets {
-        decls.push(Decl::Let { name: n.clone(), value: e.clone() });
+        decls.push(Decl::Let {
+            name: n.clone(),
+            value: e.clone(),
+        });
     }
     for (n, e) in &inverse.definitions {
         if !identity(&n.text) {
-            decls.push(Decl::Let { name: n.clone(), value: e.clone() });
+            decls.push(Decl::Let {
+                name: n.clone(),
+                value: e.clone(),
+            });
         }
     }
     decls.extend(tr_lets.iter().cloned());
@@ -450,7 +519,11 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         }
     }
     let h_src = h_src.expect("a checked source has a Hamiltonian");
-    let h_new = binary(BinOp::Div, binary(BinOp::Add, h_src.clone(), lam_t_expr.clone()), b_expr.clone());
+    let h_new = binary(
+        BinOp::Div,
+        binary(BinOp::Add, h_src.clone(), lam_t_expr.clone()),
+        b_expr.clone(),
+    );
     decls.push(Decl::Hamiltonian {
         keyword: t.keyword,
         value: h_new.clone(),
@@ -480,7 +553,11 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         // lam'_j = sum_i dG_i/dY_j Lambda_i, evaluated at Y = F(X).
         let mut acc = g.constant(0.0);
         for i in 0..=n {
-            let li = if i < n { g.sym_expr(old_lam[i]) } else { lam_t_old };
+            let li = if i < n {
+                g.sym_expr(old_lam[i])
+            } else {
+                lam_t_old
+            };
             let entry = g.substitute(jg[i][j], &to_old);
             let term = g.mul(entry, li);
             acc = g.add(acc, term);
@@ -515,23 +592,30 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         backward.push(li);
     }
     let backward = g.substitute_all(&backward, &fixed_sub);
-    let requires = |g: &mut Graph, side: &scope::Side, reqs: &[Requirement]| -> Vec<(ExprId, String)> {
-        let mut scope_env = side.env.clone();
-        for (k, v) in &side.defined {
-            scope_env.entry(k.clone()).or_insert(Value::Scalar(*v));
-        }
-        reqs.iter()
-            .map(|r| {
-                let lhs = super::namespace::lower_expr(g, &scope_env, &r.lhs);
-                let rhs = super::namespace::lower_expr(g, &scope_env, &r.rhs);
-                let (Value::Scalar(a), Value::Scalar(b)) = (lhs, rhs) else { unreachable!("scalars") };
-                let v = if r.greater { g.sub(a, b) } else { g.sub(b, a) };
-                let v = g.substitute(v, &fixed_sub);
-                (v, r.text())
-            })
-            .collect()
-    };
-    check_requirements(&fwd, &t.forward.requires, &format!("the old variables of `{}`", source.name))?;
+    let requires =
+        |g: &mut Graph, side: &scope::Side, reqs: &[Requirement]| -> Vec<(ExprId, String)> {
+            let mut scope_env = side.env.clone();
+            for (k, v) in &side.defined {
+                scope_env.entry(k.clone()).or_insert(Value::Scalar(*v));
+            }
+            reqs.iter()
+                .map(|r| {
+                    let lhs = super::namespace::lower_expr(g, &scope_env, &r.lhs);
+                    let rhs = super::namespace::lower_expr(g, &scope_env, &r.rhs);
+                    let (Value::Scalar(a), Value::Scalar(b)) = (lhs, rhs) else {
+                        unreachable!("scalars")
+                    };
+                    let v = if r.greater { g.sub(a, b) } else { g.sub(b, a) };
+                    let v = g.substitute(v, &fixed_sub);
+                    (v, r.text())
+                })
+                .collect()
+        };
+    check_requirements(
+        &fwd,
+        &t.forward.requires,
+        &format!("the old variables of `{}`", source.name),
+    )?;
     check_requirements(&inv, &inverse.requires, "the new variables")?;
     let forward_requires = requires(&mut g, &fwd, &t.forward.requires);
     let backward_requires = requires(&mut g, &inv, &inverse.requires);
@@ -557,7 +641,11 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
 }
 
 /// The names a requirement may use: the side's variables and definitions.
-fn check_requirements(side: &scope::Side, reqs: &[Requirement], owner: &str) -> Result<(), Vec<ModelError>> {
+fn check_requirements(
+    side: &scope::Side,
+    reqs: &[Requirement],
+    owner: &str,
+) -> Result<(), Vec<ModelError>> {
     let mut ns = Namespace::new(owner);
     for k in side.env.keys().chain(side.defined.keys()) {
         ns.declare(k, Shape::Scalar);
@@ -587,7 +675,10 @@ fn check_target(target: &ModelSpec, t: &Transformation) -> Result<(), Vec<ModelE
             Decl::Transformation(x) => {
                 count += 1;
                 if count > 1 {
-                    errors.push(ModelError::new(x.keyword, "a second `transformation`: a model is a transformation of one model"));
+                    errors.push(ModelError::new(
+                        x.keyword,
+                        "a second `transformation`: a model is a transformation of one model",
+                    ));
                 }
                 continue;
             }
@@ -595,7 +686,9 @@ fn check_target(target: &ModelSpec, t: &Transformation) -> Result<(), Vec<ModelE
             Decl::State { name, .. } => (name.loc, "the states"),
             Decl::Param { name, .. } | Decl::Input { name, .. } => (name.loc, "the parameters"),
             Decl::Hamiltonian { keyword, .. } => (*keyword, "the Hamiltonian"),
-            Decl::AffineControl { name, .. } | Decl::Constraint { name, .. } => (name.loc, "the controls"),
+            Decl::AffineControl { name, .. } | Decl::Constraint { name, .. } => {
+                (name.loc, "the controls")
+            }
             _ => continue,
         };
         errors.push(ModelError::new(loc, format!("{what} of a transformed model come from the `transformation of {}` declaration; remove this line", t.source_name.text)));
@@ -618,7 +711,10 @@ fn audit_section(
     h_new: &Expr,
 ) -> String {
     let mut s = String::new();
-    s.push_str(&format!("\nTransformation of {} (declared)\n\n", source.name));
+    s.push_str(&format!(
+        "\nTransformation of {} (declared)\n\n",
+        source.name
+    ));
     if let Some((n, e)) = &t.independent {
         s.push_str(&format!("  independent {} = {e}\n", n.text));
     }
@@ -651,6 +747,8 @@ fn audit_section(
             }
         }
     }
-    s.push_str(&format!("\nDerived Hamiltonian ((H + lam_{old_t}) / (ds/d{old_t}))\n\n  H' = {h_new}\n"));
+    s.push_str(&format!(
+        "\nDerived Hamiltonian ((H + lam_{old_t}) / (ds/d{old_t}))\n\n  H' = {h_new}\n"
+    ));
     s
 }

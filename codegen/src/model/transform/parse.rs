@@ -9,8 +9,7 @@ use super::super::parse::{comparison_operand, declared_name, equals, expr, name,
 use super::super::spec::{Loc, MapSide, Name, Requirement, Transformation};
 
 const KEYWORDS: &str = "`independent`, `param`, `state`, `let`, `require`, `inverse` or a new coordinate (`z = 1/(r*u_theta);`)";
-const INVERSE_KEYWORDS: &str =
-    "`let`, `require` or an old coordinate (`r = 1/(z*u_theta);`)";
+const INVERSE_KEYWORDS: &str = "`let`, `require` or an old coordinate (`r = 1/(z*u_theta);`)";
 
 /// After the `transformation` keyword.
 pub fn transformation(input: ParseStream, kw: &Ident) -> syn::Result<Transformation> {
@@ -72,7 +71,10 @@ fn statement(input: ParseStream, t: &mut Transformation) -> syn::Result<()> {
     })?;
     match kw.to_string().as_str() {
         "independent" if !input.peek(Token![=]) => {
-            let ident = declared_name(input, "new independent variable (`independent phi = c*ln(mu);`)")?;
+            let ident = declared_name(
+                input,
+                "new independent variable (`independent phi = c*ln(mu);`)",
+            )?;
             equals(input, &ident)?;
             let value = expr(input)?;
             semicolon(input, "the `independent` line")?;
