@@ -26,6 +26,12 @@ pub fn models() -> Vec<&'static dyn Model> {
     ]
 }
 
+/// The declared transformations between registered models (generated with
+/// the models declared as `transformation of ...`).
+pub fn transformations() -> Vec<&'static dyn costate_runtime::Transformation> {
+    vec![&crate::orbital::orbital_veubeke::OrbitalVeubekeMap]
+}
+
 /// Look a model up by its registered name.
 pub fn find(name: &str) -> Option<&'static dyn Model> {
     models().into_iter().find(|m| m.name() == name)

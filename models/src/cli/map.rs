@@ -1,6 +1,6 @@
 //! `costate map FROM TO --point FILE`: a point of model FROM (the `costate eval`
 //! input format) carried through a declared transformation
-//! ([`crate::transform`]) to model TO, printed in the same format (`t` is TO's
+//! (generated with the model declared as a transformation, [`crate::transform`]) to model TO, printed in the same format (`t` is TO's
 //! independent variable), so that `costate eval TO` and `costate propagate TO`
 //! can take it. Pairs without a declared transformation and points where the
 //! map is singular are refused with the reason (exit 2).
@@ -22,7 +22,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<(), CliError> {
     let from = super::list::find(&args.from)?;
     let to = super::list::find(&args.to)?;
-    if !transform::PAIRS.contains(&(from.name(), to.name())) {
+    if !transform::pairs().contains(&(from.name(), to.name())) {
         // Refused before the point is read: the pair itself is the mistake.
         return Err(CliError::new(
             transform::map(

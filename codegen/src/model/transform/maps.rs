@@ -11,7 +11,7 @@ use quote::{format_ident, quote};
 
 use super::super::spec::ModelSpec;
 use super::super::validate::Checked;
-use super::Derivation;
+use super::{Derivation, Required};
 use crate::{ExprId, Program, Sym};
 
 fn lit(i: usize) -> Literal {
@@ -99,16 +99,37 @@ pub(super) fn emit(
     let fwd_dual = code(der, &fwd_reads, &der.forward, true);
     let bwd_dual = code(der, &bwd_reads, &der.backward, true);
     let requirement_checks =
-        |reqs: &[(ExprId, String)], reads: &HashMap<Sym, TokenStream>| -> Vec<TokenStream> {
+        |reqs: &[Required], reads: &HashMap<Sym, TokenStream>| -> Vec<TokenStream> {
             reqs.iter()
-                .map(|(e, text)| {
-                    let body = code(der, reads, &[*e], false);
-                    let msg = format!("the transformation requires {text}");
+                .map(|r| {
+                    let body = code(der, reads, &[r.lhs, r.rhs], false);
+                    let holds = if r.greater {
+                        quote!(out[0] > out[1])
+                    } else {
+                        quote!(out[0] < out[1])
+                    };
+                    let constant_rhs = der.g.as_const(r.rhs).is_some();
+                    let msg = if constant_rhs {
+                        format!(
+                            "the transformation requires {}, but here {} = {{}}",
+                            r.text, r.lhs_text
+                        )
+                    } else {
+                        format!(
+                            "the transformation requires {}, but here {} = {{}} and {} = {{}}",
+                            r.text, r.lhs_text, r.rhs_text
+                        )
+                    };
+                    let args = if constant_rhs {
+                        quote!(out[0])
+                    } else {
+                        quote!(out[0], out[1])
+                    };
                     quote! {{
-                        let mut out = [0.0_f64; 1];
+                        let mut out = [0.0_f64; 2];
                         #body
-                        if !(out[0] > 0.0) {
-                            return Some(#msg.to_string());
+                        if !(#holds) {
+                            return Some(format!(#msg, #args));
                         }
                     }}
                 })

@@ -95,6 +95,16 @@ fn binary(op: BinOp, lhs: Expr, rhs: Expr) -> Expr {
     }
 }
 
+/// A requirement lowered: `lhs > rhs` (or `<`), with its text.
+pub(super) struct Required {
+    pub lhs: ExprId,
+    pub rhs: ExprId,
+    pub greater: bool,
+    pub text: String,
+    pub lhs_text: String,
+    pub rhs_text: String,
+}
+
 /// The old and the new variables as graph symbols, and the derived maps.
 pub(super) struct Derivation {
     pub g: Graph,
@@ -113,9 +123,9 @@ pub(super) struct Derivation {
     pub forward: Vec<ExprId>,
     /// `[t, x, lam]` in the new variables.
     pub backward: Vec<ExprId>,
-    /// Requirements of each side (value that must be positive, as written).
-    pub forward_requires: Vec<(ExprId, String)>,
-    pub backward_requires: Vec<(ExprId, String)>,
+    /// Requirements of each side.
+    pub forward_requires: Vec<Required>,
+    pub backward_requires: Vec<Required>,
 }
 
 /// Expands a transformation whose source has been handed over.
@@ -592,25 +602,29 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         backward.push(li);
     }
     let backward = g.substitute_all(&backward, &fixed_sub);
-    let requires =
-        |g: &mut Graph, side: &scope::Side, reqs: &[Requirement]| -> Vec<(ExprId, String)> {
-            let mut scope_env = side.env.clone();
-            for (k, v) in &side.defined {
-                scope_env.entry(k.clone()).or_insert(Value::Scalar(*v));
-            }
-            reqs.iter()
-                .map(|r| {
-                    let lhs = super::namespace::lower_expr(g, &scope_env, &r.lhs);
-                    let rhs = super::namespace::lower_expr(g, &scope_env, &r.rhs);
-                    let (Value::Scalar(a), Value::Scalar(b)) = (lhs, rhs) else {
-                        unreachable!("scalars")
-                    };
-                    let v = if r.greater { g.sub(a, b) } else { g.sub(b, a) };
-                    let v = g.substitute(v, &fixed_sub);
-                    (v, r.text())
-                })
-                .collect()
-        };
+    let requires = |g: &mut Graph, side: &scope::Side, reqs: &[Requirement]| -> Vec<Required> {
+        let mut scope_env = side.env.clone();
+        for (k, v) in &side.defined {
+            scope_env.entry(k.clone()).or_insert(Value::Scalar(*v));
+        }
+        reqs.iter()
+            .map(|r| {
+                let lhs = super::namespace::lower_expr(g, &scope_env, &r.lhs);
+                let rhs = super::namespace::lower_expr(g, &scope_env, &r.rhs);
+                let (Value::Scalar(a), Value::Scalar(b)) = (lhs, rhs) else {
+                    unreachable!("scalars")
+                };
+                Required {
+                    lhs: g.substitute(a, &fixed_sub),
+                    rhs: g.substitute(b, &fixed_sub),
+                    greater: r.greater,
+                    text: r.text(),
+                    lhs_text: r.lhs.to_string(),
+                    rhs_text: r.rhs.to_string(),
+                }
+            })
+            .collect()
+    };
     check_requirements(
         &fwd,
         &t.forward.requires,
