@@ -100,3 +100,55 @@ fn generated_equals_hand_written() {
         }
     }
 }
+
+/// The audit shows what the transformation derived, so that a reader can put
+/// it beside the paper: the polar momenta in the new variables ((4.7)-(4.10)),
+/// the Hamiltonian `(H + lam_t) / (dPhi/dt)` ((4.4)), and canonical equations
+/// that read as (4.5).
+#[test]
+fn audit_shows_the_derivation_beside_the_paper() {
+    let audit = OrbitalVeubeke::AUDIT;
+    let derived = audit
+        .split("Transformation of polar_veubeke (declared)")
+        .nth(1)
+        .expect("the audit has the transformation's section");
+    let line = |name: &str| -> String {
+        derived
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name} = ")))
+            .unwrap_or_else(|| panic!("no `{name} = ` in the derived section:\n{derived}"))
+            .trim()
+            .to_string()
+    };
+    // (4.1) and (1.1) as declared
+    assert_eq!(line("independent phi"), "independent phi = c * ln(mu)");
+    assert_eq!(line("z"), "z = 1 / (r * u_theta)");
+    // (4.7), derived from the costate map
+    assert_eq!(line("lam_ur"), "lam_ur = sin(theta) * lam_a - cos(theta) * lam_b");
+    // lam_mu enters only through p_Phi = -M ((4.3) with 1/c)
+    assert_eq!(line("lam_mu"), "lam_mu = 0");
+    for name in ["lam_r", "lam_theta", "lam_utheta"] {
+        line(name);
+    }
+    // (4.4): M = (H0 + lam_t)/(a mu) + the steering terms, here (H + lam_t)/(a xi mu)
+    let h = line("H'");
+    assert!(h.contains("h0 + a * xi * mu * h1 + lam_t"), "{h}");
+    assert!(h.ends_with("/ (mu * a)") || h.ends_with("/ (a * mu)"), "{h}");
+    // (4.5): dz/dPhi = -z cos psi / u_theta, dt/dPhi = exp(-Phi/c)/a
+    let canonical = audit
+        .split("Canonical equations")
+        .nth(1)
+        .expect("the canonical equations");
+    let eq = |name: &str| -> String {
+        canonical
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name}' = ")))
+            .unwrap_or_else(|| panic!("no {name}' in the audit"))
+            .trim()
+            .to_string()
+    };
+    assert_eq!(eq("z"), "z' = -(z*cos_psi/u_theta)");
+    assert_eq!(eq("t"), "t' = 1/(a*mu)");
+    // time does not appear in M: lam_t is constant (4.13, open or fixed time)
+    assert_eq!(eq("lam_t"), "lam_t' = 0");
+}
