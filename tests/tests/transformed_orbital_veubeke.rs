@@ -124,7 +124,10 @@ fn audit_shows_the_derivation_beside_the_paper() {
     assert_eq!(line("independent phi"), "independent phi = c * ln(mu)");
     assert_eq!(line("z"), "z = 1 / (r * u_theta)");
     // (4.7), derived from the costate map
-    assert_eq!(line("lam_ur"), "lam_ur = sin(theta) * lam_a - cos(theta) * lam_b");
+    assert_eq!(
+        line("lam_ur"),
+        "lam_ur = sin(theta) * lam_a - cos(theta) * lam_b"
+    );
     // lam_mu enters only through p_Phi = -M ((4.3) with 1/c)
     assert_eq!(line("lam_mu"), "lam_mu = 0");
     for name in ["lam_r", "lam_theta", "lam_utheta"] {
@@ -133,7 +136,10 @@ fn audit_shows_the_derivation_beside_the_paper() {
     // (4.4): M = (H0 + lam_t)/(a mu) + the steering terms, here (H + lam_t)/(a xi mu)
     let h = line("H'");
     assert!(h.contains("h0 + a * xi * mu * h1 + lam_t"), "{h}");
-    assert!(h.ends_with("/ (mu * a)") || h.ends_with("/ (a * mu)"), "{h}");
+    assert!(
+        h.ends_with("/ (mu * a)") || h.ends_with("/ (a * mu)"),
+        "{h}"
+    );
     // (4.5): dz/dPhi = -z cos psi / u_theta, dt/dPhi = exp(-Phi/c)/a
     let canonical = audit
         .split("Canonical equations")

@@ -1,0 +1,28 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Free = "free";
+    export source;
+    independent t;
+    param a;
+    state x -> lam_x, v -> lam_v;
+    hamiltonian = lam_x * v + lam_v * a;
+}
+
+// The new `x` is not the old `x`: it needs another name.
+hamiltonian! {
+    model ByVelocity = "by_velocity";
+    transformation of free {
+        independent s = v;
+        state t -> lam_t, x -> lam_x2;
+        t = t;
+        x = 2*x;
+        inverse {
+            t = t;
+            x = x/2;
+            v = s;
+        }
+    }
+}
+
+fn main() {}

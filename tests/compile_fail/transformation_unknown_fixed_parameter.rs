@@ -1,0 +1,28 @@
+use costate_macros::hamiltonian;
+
+hamiltonian! {
+    model Free = "free";
+    export source;
+    independent t;
+    param accel;
+    state x -> lam_x, v -> lam_v;
+    hamiltonian = lam_x * v + lam_v * accel;
+}
+
+hamiltonian! {
+    model ByVelocity = "by_velocity";
+    transformation of free {
+        param acel = 1;
+        independent s = v;
+        state t -> lam_t, x -> lam_x2;
+        t = t;
+        x = x;
+        inverse {
+            t = t;
+            x = x;
+            v = s;
+        }
+    }
+}
+
+fn main() {}
