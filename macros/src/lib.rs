@@ -63,6 +63,18 @@ mod transformation;
 ///              | "boundary" name "=" expr ";"          boundary function (value + gradient generated)
 ///              | "switching" name "=" expr ";"         switching function (value + gradient generated)
 ///              | "sample" name "in" const ".." const ("," ...)* ";"   ranges for the generated checks
+///              | "export" "source" ";"                 emit `<name>_source!` (see "Transformations")
+///              | "transformation" "of" name ("in" path)? "{" tdecl* "}"
+/// tdecl       := "independent" name "=" expr ";"       the new independent variable, in the old variables
+///              | "param" name "=" const ("," ...)* ";" source parameters fixed to a value
+///              | "state" name "->" costate_name ("," ...)* ";"   the new states
+///              | name "=" expr ";"                     a new state in the old variables
+///              | "let" name "=" expr ";"
+///              | "require" expr (">" | "<") expr ("," ...)* ";"  the domain of the forward map
+///              | "inverse" "{" idecl* "}"
+/// idecl       := name "=" expr ";"                     an old state or the old independent variable, in the new variables
+///              | "let" name "=" expr ";"
+///              | "require" expr (">" | "<") expr ("," ...)* ";"  the domain of the backward map
 /// item        := name (":" shape)?
 /// state       := name (":" shape)? "->" costate_name
 /// shape       := "vec3" | "scalar"                     (scalar when omitted)
@@ -124,6 +136,63 @@ mod transformation;
 ///   evaluate the model; a vector's range applies to each component. The defaults
 ///   are `0.5..1.5` for every scalar and `0..1` for the independent variable. The
 ///   ends must be constant numbers.
+///
+/// # Transformations
+///
+/// A model may be declared as a canonical transformation of another model
+/// (de Veubeke's section 4 is `orbital_veubeke`, a transformation of
+/// `polar_veubeke`):
+///
+/// ```text
+/// model OrbitalVeubeke = "orbital_veubeke";
+/// transformation of polar_veubeke in crate::polar::polar_veubeke {
+///     param xi = 1;
+///     independent phi = c*ln(mu);
+///     state t -> lam_t, theta -> cap_lam_theta, z -> lam_z, a_orb -> lam_a, b_orb -> lam_b;
+///     t = t;
+///     theta = theta;
+///     z = 1/(r*u_theta);
+///     ...
+///     require r > 0, u_theta > 0;
+///     inverse {
+///         mu = exp(phi/c);
+///         u_theta = z + a_orb*cos(theta) + b_orb*sin(theta);
+///         r = 1/(z*u_theta);
+///         ...
+///         require z > 0;
+///     }
+/// }
+/// switching s = -(h0 + lam_t)/(a*mu);
+/// ```
+///
+/// - The source declares `export source;`; `in PATH` names the module that
+///   declares it (without it, `<name>_source!` must be in scope).
+/// - One new state per old state: the old independent variable usually
+///   becomes a state (`t = t;`), one old state the new independent variable.
+///   Each new state and the new independent variable are given in the old
+///   variables (old states, old costates, parameters; a definition may use
+///   the other definitions and lets, in any order); the inverse gives each old
+///   state and the old independent variable in the new variables. A name of
+///   the side's own variables always means that variable.
+/// - A new variable may keep an old variable's name only when the map leaves
+///   it unchanged both ways (`theta = theta;`); a new costate may not reuse an
+///   old costate's name.
+/// - The generated model has the new independent variable and states, the
+///   source's parameters except the fixed ones, and, as lets, the fixed
+///   parameters, the old coordinates (the inverse), the old costates from the
+///   costate map, and the source's lets and control laws; so its own
+///   functions (`boundary`, `switching`) and `sample` ranges may use all of
+///   them. The Hamiltonian is `(H + lam_t) / (ds/dt)`, derived as explained in
+///   `costate_codegen::model::transform`; a source whose extended Hamiltonian
+///   is not affine in the new independent variable's momentum is a compile
+///   error. The source must have scalar states and parameters, no inputs and
+///   no bounded control.
+/// - Besides the model, `pub struct TypeNameMap;` implements
+///   `costate_runtime::Transformation` and `DualTransformation` (points both
+///   ways with their Jacobians, the parameter maps, the requirements and fixed
+///   parameters as refusals), with generated checks `<name>_map_checks`:
+///   both Jacobians against dual numbers and the round trip, at sample points
+///   of the source's ranges (fixed parameters at their value).
 ///
 /// # Bounded controls, singular and boundary arcs
 ///
