@@ -8,6 +8,7 @@ pub fn models() -> Vec<&'static dyn Model> {
         &crate::polar::polar_mass::PolarMass,
         &crate::polar::polar_veubeke::PolarVeubeke,
         &crate::orbital::orbital_veubeke::OrbitalVeubeke,
+        &crate::orbital::orbital_veubeke_theta::OrbitalVeubekeTheta,
         &crate::cartesian::launch_singular_planar::LaunchSingularPlanar,
         &crate::cartesian::launch_regular_planar::LaunchRegularPlanar,
         &crate::cartesian::launch_regular_free::LaunchRegularFree,
@@ -29,7 +30,10 @@ pub fn models() -> Vec<&'static dyn Model> {
 /// The declared transformations between registered models (generated with
 /// the models declared as `transformation of ...`).
 pub fn transformations() -> Vec<&'static dyn costate_runtime::Transformation> {
-    vec![&crate::orbital::orbital_veubeke::OrbitalVeubekeMap]
+    vec![
+        &crate::orbital::orbital_veubeke::OrbitalVeubekeMap,
+        &crate::orbital::orbital_veubeke_theta::OrbitalVeubekeThetaMap,
+    ]
 }
 
 /// Look a model up by its registered name.

@@ -49,6 +49,18 @@ const TABLE: &[(&str, &str, &[(&str, &str, Shape)], &[&str])] = &[
         &["a", "c"],
     ),
     (
+        "orbital_veubeke_theta",
+        "theta",
+        &[
+            ("t", "lam_t", S),
+            ("z", "lam_z", S),
+            ("a_orb", "lam_a", S),
+            ("b_orb", "lam_b", S),
+            ("mu", "lam_mu", S),
+        ],
+        &["a", "c", "xi"],
+    ),
+    (
         "launch_singular_planar",
         "t",
         &[("r", "mu", V), ("v", "lambda", V)],

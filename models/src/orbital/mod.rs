@@ -1,3 +1,4 @@
-//! Models in orbital parameters: de Veubeke section 4.
+//! Models in orbital parameters: de Veubeke sections 1 and 4.
 
 pub mod orbital_veubeke;
+pub mod orbital_veubeke_theta;

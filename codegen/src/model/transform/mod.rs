@@ -254,9 +254,6 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
                 ),
             ));
         };
-        if old_costates.contains(&co.text) {
-            return Err(err(co.loc, format!("`{}` is a costate of `{}`, which the new model defines from the costate map (a new costate is a combination of the old ones): give the new costate another name", co.text, source.name)));
-        }
         new_states.push((st.clone(), co.clone()));
     }
     let sym = |g: &mut Graph, name: &str, kind| {
@@ -460,6 +457,18 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         }
     }
 
+    // A new costate may keep an old costate's name only when the costate
+    // map makes them equal (the coordinate is left alone and no other new
+    // coordinate depends on it): in the new model the name means both.
+    for (j, (_, co)) in new_states.iter().enumerate() {
+        if let Some(i) = old_costates.iter().position(|c| *c == co.text) {
+            let same = lam0[i] == g.sym_expr(new_lam[j]) && g.as_const(coef[i]) == Some(0.0);
+            if !same {
+                return Err(err(co.loc, format!("`{}` is a costate of `{}` with another value in the new variables (the costate map mixes it with the others): give the new costate another name", co.text, source.name)));
+            }
+        }
+    }
+
     // The new model as declarations.
     let rename_new = |s: &str| s.strip_prefix(NEW).map(str::to_owned);
     let mut w = Writer::with_prefix(&g, "tr");
@@ -515,6 +524,9 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     }
     decls.extend(tr_lets.iter().cloned());
     for (i, name) in old_costates.iter().enumerate() {
+        if new_states.iter().any(|(_, co)| co.text == *name) {
+            continue;
+        }
         decls.push(Decl::Let {
             name: Name::new(name.clone(), Span::call_site()),
             value: lam_exprs[i].clone(),
