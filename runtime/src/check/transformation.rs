@@ -8,6 +8,12 @@ use super::points::{sample_values, Ranges};
 use super::{POINTS, SEED};
 use crate::transformation::{DualTransformation, Transformation};
 
+/// A point `z` of a model and its parameters.
+type MapPoint = (Vec<f64>, Vec<f64>);
+
+/// One direction of a map in dual numbers: `(z, p, out)`.
+type DualMap<'a> = &'a dyn Fn(&[Dual64], &[Dual64], &mut [Dual64]);
+
 fn label(z: &[f64], p: &[f64]) -> String {
     format!("z = {z:?}, p = {p:?}")
 }
@@ -19,7 +25,7 @@ fn points<T: Transformation>(
     tr: &T,
     ranges: &Ranges,
     check: &'static str,
-) -> Result<Vec<(Vec<f64>, Vec<f64>)>, Mismatch> {
+) -> Result<Vec<MapPoint>, Mismatch> {
     let pts: Vec<_> = sample_values(ranges, tr.dim() - 1, tr.source_params(), POINTS, SEED)
         .into_iter()
         .map(|(t, y, p)| {
@@ -48,7 +54,7 @@ fn jacobian_against_duals(
     z: &[f64],
     p: &[f64],
     jac: &[f64],
-    f: &dyn Fn(&[Dual64], &[Dual64], &mut [Dual64]),
+    f: DualMap,
 ) -> Result<(), Mismatch> {
     let n = z.len();
     let pd: Vec<Dual64> = p.iter().map(|&v| Dual64::from_re(v)).collect();

@@ -344,7 +344,7 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     }
     let mut items: Vec<(&Name, &Expr)> = inverse.lets.iter().map(|(n, e)| (n, e)).collect();
     items.extend(inverse.definitions.iter().map(|(n, e)| (n, e)));
-    let owner = format!("the new variables (or the inverse's definitions)");
+    let owner = "the new variables (or the inverse's definitions)".to_string();
     let inv = lower_side(&mut g, env, &items, &owner)?;
     let mut old_coord_names = old_names.clone();
     old_coord_names.push(old_t_name.clone());
@@ -410,9 +410,9 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     let mut coef = Vec::new();
     for i in 0..=n {
         let mut acc = g.constant(0.0);
-        for j in 0..n {
-            let lj = g.sym_expr(new_lam[j]);
-            let term = g.mul(jf[j][i], lj);
+        for (row, &l) in jf.iter().zip(&new_lam) {
+            let lj = g.sym_expr(l);
+            let term = g.mul(row[i], lj);
             acc = g.add(acc, term);
         }
         lam0.push(acc);
@@ -574,13 +574,13 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
     for j in 0..n {
         // lam'_j = sum_i dG_i/dY_j Lambda_i, evaluated at Y = F(X).
         let mut acc = g.constant(0.0);
-        for i in 0..=n {
+        for (i, row) in jg.iter().enumerate() {
             let li = if i < n {
                 g.sym_expr(old_lam[i])
             } else {
                 lam_t_old
             };
-            let entry = g.substitute(jg[i][j], &to_old);
+            let entry = g.substitute(row[j], &to_old);
             let term = g.mul(entry, li);
             acc = g.add(acc, term);
         }
