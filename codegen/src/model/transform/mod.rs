@@ -35,7 +35,7 @@
 //! (`lam_ur = ...` from `J^T lam'`); the source's lets and control laws as
 //! written; `hamiltonian = (H + lam_t) / B` with `H` the source's Hamiltonian
 //! as written. Then the maps of points both ways with their Jacobians
-//! ([`maps`]), and the audit section showing the derivation.
+//! (module `maps`), and the audit section showing the derivation.
 
 pub mod parse;
 
