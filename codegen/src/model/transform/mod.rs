@@ -48,6 +48,9 @@ mod scope;
 mod sides;
 mod source;
 
+#[cfg(test)]
+mod tests;
+
 use proc_macro2::{Span, TokenStream};
 
 use super::error::ModelError;
