@@ -187,6 +187,13 @@ mod transformation;
 ///   is not affine in the new independent variable's momentum is a compile
 ///   error. The source must have scalar states and parameters, no inputs and
 ///   no bounded control.
+/// - The model may declare `hamiltonian = ...;` itself: the paper's simplified
+///   form of the derived Hamiltonian (`orbital_veubeke` declares (4.4), where
+///   the Kepler part of `H0` vanishes, which the simplifier cannot see). The
+///   generator derives the model both ways and uses the declared form only
+///   when the Hamiltonian and every canonical equation agree to 1e-9 relative
+///   at 24 sample points; otherwise it is a compile error at its `hamiltonian`
+///   keyword naming the equation and the point. The audit shows both.
 /// - Besides the model, `pub struct TypeNameMap;` implements
 ///   `costate_runtime::Transformation` and `DualTransformation` (points both
 ///   ways with their Jacobians, the parameter maps, the requirements and fixed

@@ -6,7 +6,7 @@
 //! sample points, to 1e-12 relative to the size of each quantity.
 
 use costate_models::orbital::orbital_veubeke::OrbitalVeubeke;
-use costate_runtime::check::{sample_points, Ranges};
+use costate_runtime::dual_check::{sample_points, Ranges};
 use costate_runtime::Model;
 use costate_tests::fixtures::orbital_veubeke_hand::OrbitalVeubekeHand;
 
@@ -153,7 +153,15 @@ fn audit_shows_the_derivation_beside_the_paper() {
             .trim()
             .to_string()
     };
-    assert_eq!(eq("z"), "z' = -(z*cos_psi/u_theta)");
+    // The equations are those of the declared (4.4), used because it agrees
+    // with the derived Hamiltonian (the audit says so).
+    assert_eq!(eq("z"), "z' = -(cos_psi*(z/u_theta))");
+    assert!(
+        audit.contains(
+            "Declared Hamiltonian (used for the equations above): equal to the derived one"
+        ),
+        "{audit}"
+    );
     assert_eq!(eq("t"), "t' = 1/(a*mu)");
     // time does not appear in M: lam_t is constant (4.13, open or fixed time)
     assert_eq!(eq("lam_t"), "lam_t' = 0");

@@ -9,7 +9,7 @@
 
 use costate_models::registry;
 use costate_models::transform::{self, ModelPoint};
-use costate_runtime::check::{sample_points, Ranges};
+use costate_runtime::dual_check::{sample_points, Ranges};
 use costate_runtime::integrate::Options;
 use costate_runtime::shooting::{Arc, End, Problem};
 use costate_runtime::Model;

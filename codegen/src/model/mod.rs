@@ -66,11 +66,9 @@ pub fn expand(spec: &ModelSpec) -> Result<TokenStream, Vec<ModelError>> {
     deep::with_deep_stack(|| {
         if transform::transformation(spec).is_some() {
             let t = transform::expand(spec)?;
-            let checked = validate::validate(&t.spec)?;
-            let derived = derive::derive(&checked);
-            let mut audit = audit::audit(&checked, &derived);
-            audit.text.push_str(&t.audit);
-            let mut out = emit::emit(&checked, &derived, &audit);
+            let mut out = with_transformed(&t, |checked, derived, audit| {
+                emit::emit(checked, derived, audit)
+            })?;
             out.extend(t.maps);
             return Ok(out);
         }
@@ -99,8 +97,12 @@ pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError
     deep::with_deep_stack(|| {
         if transform::transformation(spec).is_some() {
             let t = transform::expand(spec)?;
-            let (d, mut audit) = derive_audit_here(&t.spec)?;
-            audit.text.push_str(&t.audit);
+            let mut derived_out = None;
+            let audit = with_transformed(&t, |checked, _derived, audit| {
+                derived_out = Some(derive::derive(checked));
+                audit.clone()
+            })?;
+            let d = derived_out.expect("set by the closure");
             return Ok((d, audit));
         }
         if affine::has_affine(spec) {
@@ -109,6 +111,37 @@ pub fn derive_audit(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError
         }
         derive_audit_here(spec)
     })
+}
+
+/// A transformed model checked, derived and audited: with the derived
+/// Hamiltonian, or with the declared one once the two agree
+/// ([`transform::compare`]); the audit ends with the transformation's section.
+fn with_transformed<T>(
+    t: &transform::Expanded,
+    then: impl FnOnce(&validate::Checked<'_>, &Derived, &Audit) -> T,
+) -> Result<T, Vec<ModelError>> {
+    let checked = validate::validate(&t.spec)?;
+    let derived = derive::derive(&checked);
+    match &t.declared {
+        None => {
+            let mut audit = audit::audit(&checked, &derived);
+            audit.text.push_str(&t.audit);
+            Ok(then(&checked, &derived, &audit))
+        }
+        Some(form) => {
+            let checked_form = validate::validate(&form.spec)?;
+            let derived_form = derive::derive(&checked_form);
+            let line = transform::compare(
+                form.keyword,
+                (&checked, &derived),
+                (&checked_form, &derived_form),
+            )?;
+            let mut audit = audit::audit(&checked_form, &derived_form);
+            audit.text.push_str(&t.audit);
+            audit.text.push_str(&line);
+            Ok(then(&checked_form, &derived_form, &audit))
+        }
+    }
 }
 
 fn derive_audit_here(spec: &ModelSpec) -> Result<(Derived, Audit), Vec<ModelError>> {

@@ -95,6 +95,15 @@ hamiltonian! {
             require z > 0, u_theta > 0, a > 0, c > 0;
         }
     }
+    // (4.4) with xi = 1, as the paper prints it (exp(-Phi/c) = 1/mu by (4.1);
+    // the (4.3) correction, 1/c for 1/a, is already in): the Kepler part of H0 vanishes in z, A, B ((1.10)),
+    // which leaves the time and angle term. The generator derives M itself and
+    // uses this form only because the two agree, with every canonical
+    // equation, at sample points (the audit says how closely).
+    hamiltonian = (lam_t + z*u_theta^2*cap_lam_theta)/(a*mu)
+        + sin_psi*(lam_a*sin(theta) - lam_b*cos(theta))
+        + cos_psi*(lam_a*cos(theta) + lam_b*sin(theta)
+            + z*(-lam_z + lam_a*cos(theta) + lam_b*sin(theta))/u_theta);
     // (4.14): s = lambda - M, with M = (H0 + lam_t)/(a mu) + lambda at the
     // optimal steering (4.11); h0 is the polar H0, here in the new variables.
     switching s = -(h0 + lam_t)/(a*mu);

@@ -97,11 +97,14 @@ pub(super) fn write(
         keyword: t.keyword,
         value: h_new.clone(),
     });
+    // The target's own Hamiltonian is a declared form of the derived one
+    // (see `DeclaredForm`); it replaces the derived one only after the two
+    // are compared.
     decls.extend(
         target
             .decls
             .iter()
-            .filter(|d| !matches!(d, Decl::Transformation(_)))
+            .filter(|d| !matches!(d, Decl::Transformation(_) | Decl::Hamiltonian { .. }))
             .cloned(),
     );
     let mut doc = target.doc.clone();

@@ -241,20 +241,20 @@ pub(super) fn emit(
         #[cfg(test)]
         #[doc = #check_doc]
         mod #module {
-            const RANGES: ::costate_runtime::check::Ranges<'static> = ::costate_runtime::check::Ranges {
+            const RANGES: ::costate_runtime::dual_check::Ranges<'static> = ::costate_runtime::dual_check::Ranges {
                 independent: (#t_lo, #t_hi),
                 y: &[#(#ys),*],
                 p: &[#(#ps),*],
             };
             #[test]
             fn jacobians() {
-                if let Err(e) = ::costate_runtime::check::transformation_jacobians(&super::#ty, &RANGES) {
+                if let Err(e) = ::costate_runtime::dual_check::transformation_jacobians(&super::#ty, &RANGES) {
                     panic!("{e}");
                 }
             }
             #[test]
             fn round_trip() {
-                if let Err(e) = ::costate_runtime::check::transformation_round_trip(&super::#ty, &RANGES) {
+                if let Err(e) = ::costate_runtime::dual_check::transformation_round_trip(&super::#ty, &RANGES) {
                     panic!("{e}");
                 }
             }

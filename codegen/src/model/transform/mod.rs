@@ -39,8 +39,11 @@
 
 pub mod parse;
 
+pub use declared::{compare, declared_form, DeclaredForm};
+
 mod audit;
 mod declarations;
+mod declared;
 mod maps;
 mod momenta;
 mod points;
@@ -59,7 +62,11 @@ use crate::{ExprId, Graph, Sym};
 
 /// The model a transformation expands to, its maps and its audit section.
 pub struct Expanded {
+    /// The model with the derived Hamiltonian `(H + lam_t) / B`.
     pub spec: ModelSpec,
+    /// The model with the target's own `hamiltonian = ...` instead, when it
+    /// declares one (the paper's simplified form, see [`declared_form`]).
+    pub declared: Option<DeclaredForm>,
     /// The map type, its `impl`s and its generated checks.
     pub maps: TokenStream,
     /// Appended to the model's audit text.
@@ -170,7 +177,13 @@ pub fn expand(target: &ModelSpec) -> Result<Expanded, Vec<ModelError>> {
         backward_requires: pts.backward_requires,
     };
     let maps = maps::emit(der, source, &checked, &spec);
-    Ok(Expanded { spec, maps, audit })
+    let declared = declared_form(target, &spec);
+    Ok(Expanded {
+        spec,
+        declared,
+        maps,
+        audit,
+    })
 }
 
 /// What the transformation declares for the new model; the target may not
@@ -193,7 +206,6 @@ fn check_target(target: &ModelSpec, t: &Transformation) -> Result<(), Vec<ModelE
             Decl::Independent { keyword, .. } => (*keyword, "the independent variable"),
             Decl::State { name, .. } => (name.loc, "the states"),
             Decl::Param { name, .. } | Decl::Input { name, .. } => (name.loc, "the parameters"),
-            Decl::Hamiltonian { keyword, .. } => (*keyword, "the Hamiltonian"),
             Decl::AffineControl { name, .. } | Decl::Constraint { name, .. } => {
                 (name.loc, "the controls")
             }
