@@ -32,7 +32,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use costate_runtime::ensemble::Ensemble;
-use costate_runtime::integrate::{IntegrationError, Options, Outcome};
+use costate_runtime::integrate::{IntegrationError, Method, Options, Outcome};
 use costate_runtime::variational::{Propagator, SensitivityControl};
 use costate_runtime::Model;
 
@@ -307,8 +307,16 @@ fn main() {
         // at rtol = atol = 1e-13, or full-STM propagations at 1e-12 with
         // COSTATE_PEERS_FIXED_STM set.
         let stm = std::env::var_os("COSTATE_PEERS_FIXED_STM").is_some();
-        let tol = if stm { 1e-12 } else { 1e-13 };
-        let mut prop = Propagator::new(model, &PARAMS, Options::new(tol, tol)).unwrap();
+        let tol = std::env::var("COSTATE_PEERS_FIXED_TOL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(if stm { 1e-12 } else { 1e-13 });
+        let method = match std::env::var("COSTATE_PEERS_METHOD").as_deref() {
+            Ok("vern9") => Method::Vern9,
+            _ => Method::Dop853,
+        };
+        let options = Options::new(tol, tol).with_method(method);
+        let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
         let mut phi = vec![0.0; 100];
         let mut acc = 0.0;
         let start = Instant::now();
@@ -338,8 +346,8 @@ fn main() {
     // ---- 1a. state + costate propagation ------------------------------------
     if run("1a") {
         println!("\n## 1a. state+costate (10), 0 -> tf, from the reference costates\n");
-        println!("| rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
-        println!("|---|---|---|---|");
+        println!("| method | rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
+        println!("|---|---|---|---|---|");
         let mut rows_1a = Vec::new();
         let tols = [
             1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15,
@@ -352,42 +360,46 @@ fn main() {
         if beta != 0.0 {
             println!("(step-size controller with beta = {beta})\n");
         }
-        for tol in tols {
-            let mut prop =
-                Propagator::new(model, &PARAMS, Options::new(tol, tol).with_beta(beta)).unwrap();
-            let mut y = yref;
-            match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
-                Ok(out) => {
-                    let (med, min) = time(budget, || {
-                        let mut y = yref;
-                        prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap()
-                    });
-                    let err = err_ref(&y);
-                    println!(
-                        "| {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
-                        out.stats.accepted,
-                        out.stats.rejected,
-                        fmt(med),
-                        fmt(min)
-                    );
-                    rows_1a.push((tol, med, err));
+        for method in [Method::Dop853, Method::Vern9] {
+            for tol in tols {
+                let options = Options::new(tol, tol).with_beta(beta).with_method(method);
+                let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
+                let mut y = yref;
+                match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
+                    Ok(out) => {
+                        let (med, min) = time(budget, || {
+                            let mut y = yref;
+                            prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap()
+                        });
+                        let err = err_ref(&y);
+                        println!(
+                            "| {method:?} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                            out.stats.accepted,
+                            out.stats.rejected,
+                            fmt(med),
+                            fmt(min)
+                        );
+                        rows_1a.push((method, tol, med, err));
+                    }
+                    Err(e) => println!("| {method:?} | {tol:.0e} | fails: {e} | | |"),
                 }
-                Err(e) => println!("| {tol:.0e} | fails: {e} | | |"),
             }
         }
         for target in [7.1e-10, 2.4e-13, 4.4e-15] {
             // The cheapest setting that reaches the error heyoka reaches at its
-            // 1e-8, 1e-12 and (with the STM) tightest settings.
-            match rows_1a
-                .iter()
-                .filter(|r| r.2 <= target)
-                .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
-            {
-                Some((tol, med, err)) => println!(
-                    "\nat err <= {target:.1e}: rtol {tol:.0e}, {} (err {err:.1e})",
-                    fmt(*med)
-                ),
-                None => println!("\nat err <= {target:.1e}: not reached"),
+            // 1e-8, 1e-12 and (with the STM) tightest settings, per method.
+            for method in [Method::Dop853, Method::Vern9] {
+                match rows_1a
+                    .iter()
+                    .filter(|r| r.0 == method && r.3 <= target)
+                    .min_by(|a, b| a.2 .0.total_cmp(&b.2 .0))
+                {
+                    Some((_, tol, med, err)) => println!(
+                        "\nat err <= {target:.1e}, {method:?}: rtol {tol:.0e}, {} (err {err:.1e})",
+                        fmt(*med)
+                    ),
+                    None => println!("\nat err <= {target:.1e}, {method:?}: not reached"),
+                }
             }
         }
     }

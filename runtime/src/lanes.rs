@@ -79,6 +79,13 @@ impl F64x4 {
     pub fn abs(self) -> Self {
         self.map(f64::abs)
     }
+
+    /// The larger of the two values, lane by lane (`f64::max`: a NaN lane
+    /// yields the other operand).
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        self.zip(o, f64::max)
+    }
 }
 
 macro_rules! scalar_calls {

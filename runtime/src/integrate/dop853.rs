@@ -2,8 +2,9 @@
 
 use super::events::brent;
 use super::tableau::{A, B, BHH, C, D, E5, STAGES, STAGES_DENSE};
+use super::{vern9, vern9_tableau};
 use super::{
-    DenseOutput, Event, Flow, IntegrationError, Observer, OdeSystem, Options, StepView, Tol,
+    DenseOutput, Event, Flow, IntegrationError, Method, Observer, OdeSystem, Options, StepView, Tol,
 };
 
 /// Counters of one integration call.
@@ -48,7 +49,8 @@ pub struct Outcome {
     pub stats: Stats,
 }
 
-/// The DOP853 integrator with its preallocated workspace.
+/// The adaptive integrator with its preallocated workspace: DOP853, or the
+/// pair [`Options::method`] selects.
 ///
 /// Buffers grow to the largest dimension seen and are then reused, so
 /// repeated calls with the same dimension allocate nothing.
@@ -78,6 +80,8 @@ pub struct Dop853 {
     g_old: Vec<f64>,
     g_new: Vec<f64>,
     roots: Vec<f64>,
+    /// The buffers of [`Method::Vern9`].
+    vern9: vern9::Work<f64>,
 }
 
 /// `out = y + h * sum_j a_j k_j`, summing the increments before adding `y`
@@ -126,6 +130,7 @@ impl Dop853 {
             g_old: Vec::new(),
             g_new: Vec::new(),
             roots: Vec::new(),
+            vern9: vern9::Work::default(),
         }
     }
 
@@ -184,6 +189,9 @@ impl Dop853 {
         let controlled = self.options.validate(n)?;
         if !t0.is_finite() || !t1.is_finite() || !all_finite(y) {
             return Err(IntegrationError::NonFiniteInput);
+        }
+        if self.options.method == Method::Vern9 {
+            return self.integrate_vern9(sys, t0, t1, y, events, observer, controlled);
         }
         self.reserve(n, events.len());
         self.comp.fill(0.0);
@@ -396,6 +404,21 @@ impl Dop853 {
         if !t0.is_finite() || !t1.is_finite() || !all_finite(y) {
             return Err(IntegrationError::NonFiniteInput);
         }
+        if self.options.method == Method::Vern9 {
+            if observer.wants_dense() {
+                return Err(IntegrationError::Unsupported {
+                    what: "dense output with Vern9",
+                });
+            }
+            let mut eval = |t: f64, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy);
+            vern9::fixed_steps(&mut self.vern9, &mut eval, t0, t1, steps, y);
+            return Ok(Stats {
+                accepted: steps,
+                rejected: 0,
+                evaluations: steps * vern9_tableau::STAGES,
+                last_step: ((t1 - t0) / steps as f64).abs(),
+            });
+        }
         self.reserve(n, 0);
         self.comp.fill(0.0);
         let mut stats = Stats::default();
@@ -435,6 +458,53 @@ impl Dop853 {
             }
         }
         Ok(stats)
+    }
+
+    /// [`Method::Vern9`]: no events, no dense output; observers see each
+    /// accepted step without an interpolant.
+    #[allow(clippy::too_many_arguments)]
+    fn integrate_vern9<S: OdeSystem + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        events: &mut [Event<'_>],
+        observer: &mut O,
+        controlled: usize,
+    ) -> Result<Outcome, IntegrationError> {
+        if !events.is_empty() {
+            return Err(IntegrationError::Unsupported {
+                what: "events with Vern9 (no dense output)",
+            });
+        }
+        if observer.wants_dense() {
+            return Err(IntegrationError::Unsupported {
+                what: "dense output with Vern9",
+            });
+        }
+        let mut eval = |t: f64, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy);
+        let mut on_step = |t_old: f64, t: f64, y_old: &[f64], y_new: &[f64]| {
+            observer.on_step(&StepView {
+                t_old,
+                t,
+                y_old,
+                y: y_new,
+                dense: None,
+            })
+        };
+        let [first, ..] = vern9::drive(
+            &mut self.vern9,
+            &self.options,
+            controlled,
+            &mut eval,
+            t0,
+            t1,
+            y,
+            1,
+            &mut on_step,
+        );
+        first
     }
 
     /// Stages 1..=11 and the 8th-order solution `y_new`; stage 0 is `f(t, y)`.

@@ -27,6 +27,10 @@ pub enum IntegrationError {
     /// component) that the step-size control overflows: a parameter or an
     /// initial value is far out of scale.
     Overflow { t: f64, size: f64 },
+    /// The selected method cannot do what the call asks (for example
+    /// events with [`Method::Vern9`](super::Method::Vern9), which has no
+    /// dense output).
+    Unsupported { what: &'static str },
 }
 
 impl fmt::Display for IntegrationError {
@@ -53,6 +57,9 @@ impl fmt::Display for IntegrationError {
                 f,
                 "the right-hand side is too large to integrate at t = {t} (largest component {size:e}): a parameter or an initial value is out of scale"
             ),
+            IntegrationError::Unsupported { what } => {
+                write!(f, "not supported by the selected method: {what}")
+            }
             IntegrationError::NonFiniteEvent { index, t } => {
                 write!(
                     f,

@@ -50,17 +50,25 @@ mod dense;
 mod dop853;
 mod error;
 mod events;
+mod lane;
 mod observer;
 mod options;
+#[cfg(test)]
+mod order_conditions;
 mod rk4;
 mod system;
 pub mod tableau;
+mod vern9;
+mod vern9_kernel;
+pub mod vern9_tableau;
+mod vern9x4;
 
 pub use dense::DenseOutput;
 pub use dop853::{Dop853, Outcome, Stats, Stop};
 pub use error::IntegrationError;
 pub use events::{Direction, Event};
 pub use observer::{Flow, Observer, Sampler, StepView};
-pub use options::{Options, Tol};
+pub use options::{Method, Options, Tol};
 pub use rk4::Rk4;
-pub use system::OdeSystem;
+pub use system::{OdeSystem, OdeSystemX4};
+pub use vern9x4::Vern9x4;

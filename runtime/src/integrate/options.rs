@@ -45,6 +45,23 @@ impl From<Vec<f64>> for Tol {
     }
 }
 
+/// The Runge-Kutta pair an integrator uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Dormand-Prince 8(5,3), 12 stages per step (first same as last), with
+    /// its 7th-order dense output: events, observers with dense output.
+    #[default]
+    Dop853,
+    /// Verner's "most efficient" 9(8) pair, 16 stages per step: fewer
+    /// evaluations than DOP853 at tolerances near 1e-13 (see BENCHMARKS.md).
+    /// No dense output, so no events: a call with events, or with an
+    /// observer that wants dense output, returns
+    /// [`IntegrationError::Unsupported`]. [`Options::beta`] applies; the
+    /// norm is the plain root-mean-square of the 8th-order estimate (no
+    /// blended estimator).
+    Vern9,
+}
+
 /// Settings of [`Dop853`](super::Dop853).
 ///
 /// The local error of component `i` is measured against
@@ -88,6 +105,8 @@ pub struct Options {
     /// uses the current error only; he suggests `0.04` where the controller
     /// oscillates (a step rejected after every accepted one).
     pub beta: f64,
+    /// The Runge-Kutta pair ([`Method::Dop853`] by default).
+    pub method: Method,
 }
 
 impl Options {
@@ -107,6 +126,7 @@ impl Options {
             shrink_limit: 0.333,
             grow_limit: 6.0,
             beta: 0.0,
+            method: Method::Dop853,
         }
     }
 
@@ -144,6 +164,12 @@ impl Options {
     /// Sets the PI stabilization exponent of the step-size controller.
     pub fn with_beta(mut self, beta: f64) -> Self {
         self.beta = beta;
+        self
+    }
+
+    /// Selects the Runge-Kutta pair.
+    pub fn with_method(mut self, method: Method) -> Self {
+        self.method = method;
         self
     }
 

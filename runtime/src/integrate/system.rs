@@ -23,3 +23,32 @@ where
         self(t, y, dy)
     }
 }
+
+/// A system evaluated at four points at once, one per lane of
+/// [`F64x4`](crate::lanes::F64x4) (four trajectories, each at its own time):
+/// the right-hand side of [`Vern9x4`](super::Vern9x4).
+///
+/// Any `FnMut(F64x4, &[F64x4], &mut [F64x4])` closure is one.
+pub trait OdeSystemX4 {
+    /// Writes `f(t_l, y_l)` into lane `l` of `dy`, for the four lanes.
+    fn rhs(
+        &mut self,
+        t: crate::lanes::F64x4,
+        y: &[crate::lanes::F64x4],
+        dy: &mut [crate::lanes::F64x4],
+    );
+}
+
+impl<F> OdeSystemX4 for F
+where
+    F: FnMut(crate::lanes::F64x4, &[crate::lanes::F64x4], &mut [crate::lanes::F64x4]),
+{
+    fn rhs(
+        &mut self,
+        t: crate::lanes::F64x4,
+        y: &[crate::lanes::F64x4],
+        dy: &mut [crate::lanes::F64x4],
+    ) {
+        self(t, y, dy)
+    }
+}

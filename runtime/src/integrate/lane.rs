@@ -1,0 +1,83 @@
+//! The scalar type of the Vern9 kernels: `f64` (one trajectory) or
+//! [`F64x4`] (four trajectories in lanes). The kernels and the step-size
+//! logic are written once over this trait, so a lane of the four-wide
+//! integrator performs exactly the operations of the one-wide integrator
+//! on that trajectory.
+
+use std::ops::{Add, Div, Mul, Sub};
+
+use crate::lanes::F64x4;
+
+pub(crate) trait Lane:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<Output = Self>
+{
+    /// Trajectories carried (1 or 4).
+    const LANES: usize;
+    fn splat(v: f64) -> Self;
+    fn lane(self, l: usize) -> f64;
+    fn set_lane(&mut self, l: usize, v: f64);
+    fn abs(self) -> Self;
+    fn max(self, o: Self) -> Self;
+    fn sqrt(self) -> Self;
+}
+
+impl Lane for f64 {
+    const LANES: usize = 1;
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn lane(self, _l: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, _l: usize, v: f64) {
+        *self = v;
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        f64::max(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+}
+
+impl Lane for F64x4 {
+    const LANES: usize = 4;
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        F64x4::splat(v)
+    }
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self.0[l]
+    }
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, v: f64) {
+        self.0[l] = v;
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F64x4::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        F64x4::max(self, o)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        F64x4::sqrt(self)
+    }
+}

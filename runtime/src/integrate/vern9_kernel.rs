@@ -1,0 +1,148 @@
+//! The arithmetic of one Vern9 step, over `f64` or four lanes.
+//!
+//! Each stage input `y + h sum_j a_sj k_j` is formed component by component
+//! with the row's coefficients as compile-time constants (one function per
+//! stage, its loop over the row unrolled and its zero entries dropped), so
+//! the sum stays in a register and each component is written once; the
+//! 9th-order solution and the error estimate share one pass over the stages.
+
+use std::ops::Range;
+
+use super::lane::Lane;
+use super::vern9_tableau::{A_DENSE, B_DENSE, C, E_DENSE, STAGES};
+use super::{Options, Tol};
+
+/// `out = y + h sum_j A[S][j] k_j` (`k` holds stages `0..S`, `n` each).
+#[inline(always)]
+fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
+    let row = &A_DENSE[S];
+    assert!(k.len() >= S * n && out.len() >= n && y.len() >= n);
+    for i in 0..n {
+        let mut acc = T::splat(0.0);
+        for (j, &a) in row.iter().enumerate().take(S) {
+            if a != 0.0 {
+                // SAFETY: j < S and i < n, and k holds S * n entries (asserted).
+                acc = acc + unsafe { *k.get_unchecked(j * n + i) } * a;
+            }
+        }
+        out[i] = y[i] + h * acc;
+    }
+}
+
+/// Stages `1..16` (stage 0, `f(t, y)`, is in `k[..n]`); `eval(t, y, dy)`
+/// is the right-hand side.
+#[inline(always)]
+pub(crate) fn stages<T: Lane, F: FnMut(T, &[T], &mut [T])>(
+    k: &mut [T],
+    y_tmp: &mut [T],
+    y: &[T],
+    t: T,
+    h: T,
+    n: usize,
+    eval: &mut F,
+) {
+    macro_rules! stage {
+        ($($s:literal)*) => {$(
+            {
+                let (done, rest) = k.split_at_mut($s * n);
+                stage_input::<T, $s>(y_tmp, y, h, done, n);
+                eval(t + h * C[$s], y_tmp, &mut rest[..n]);
+            }
+        )*};
+    }
+    stage!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
+}
+
+/// The stages with a nonzero weight in [`B_DENSE`] and in [`E_DENSE`]
+/// (checked against the tableau by a test): the loops of [`solution`]
+/// are written out over them.
+const B_STAGES: [usize; 9] = [0, 7, 8, 9, 10, 11, 12, 13, 14];
+const E_STAGES: [usize; 10] = [0, 7, 8, 9, 10, 11, 12, 13, 14, 15];
+
+/// The 9th-order solution `y_new = y + h sum b_j k_j` and the local error
+/// estimate `err = h sum (b_j - bhat_j) k_j`, in one pass.
+#[inline(always)]
+pub(crate) fn solution<T: Lane>(y_new: &mut [T], err: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
+    assert!(k.len() >= STAGES * n && y_new.len() >= n && err.len() >= n && y.len() >= n);
+    // SAFETY: every stage index is below STAGES and i < n; k holds
+    // STAGES * n entries (asserted).
+    let at = |j: usize, i: usize| unsafe { *k.get_unchecked(j * n + i) };
+    for i in 0..n {
+        let mut b = T::splat(0.0);
+        for j in B_STAGES {
+            b = b + at(j, i) * B_DENSE[j];
+        }
+        let mut e = T::splat(0.0);
+        for j in E_STAGES {
+            e = e + at(j, i) * E_DENSE[j];
+        }
+        y_new[i] = y[i] + h * b;
+        err[i] = h * e;
+    }
+}
+
+/// Root-mean-square of `err_i / (atol_i + rtol_i max(|y_i|, |y_new_i|))`
+/// over the controlled components; with [`Options::norm_split`] the larger
+/// of the two blocks' norms.
+pub(crate) fn error_norm<T: Lane>(
+    err: &[T],
+    y: &[T],
+    y_new: &[T],
+    options: &Options,
+    controlled: usize,
+) -> T {
+    match options.norm_split {
+        Some(k) if k > 0 && k < controlled => block_norm(err, y, y_new, options, 0..k)
+            .max(block_norm(err, y, y_new, options, k..controlled)),
+        _ => block_norm(err, y, y_new, options, 0..controlled),
+    }
+}
+
+#[inline]
+fn block_norm<T: Lane>(
+    err: &[T],
+    y: &[T],
+    y_new: &[T],
+    options: &Options,
+    range: Range<usize>,
+) -> T {
+    let m = range.len();
+    if m == 0 {
+        return T::splat(0.0);
+    }
+    let (err, y, y_new) = (
+        &err[range.clone()],
+        &y[range.clone()],
+        &y_new[range.clone()],
+    );
+    let mut acc = T::splat(0.0);
+    match (&options.rtol, &options.atol) {
+        (Tol::Scalar(rtol), Tol::Scalar(atol)) => {
+            for ((e, a), b) in err.iter().zip(y).zip(y_new) {
+                let q = *e / (T::splat(*atol) + a.abs().max(b.abs()) * *rtol);
+                acc = acc + q * q;
+            }
+        }
+        (rtol, atol) => {
+            for (i, ((e, a), b)) in err.iter().zip(y).zip(y_new).enumerate() {
+                let (r, at) = (rtol.at(range.start + i), atol.at(range.start + i));
+                let q = *e / (T::splat(at) + a.abs().max(b.abs()) * r);
+                acc = acc + q * q;
+            }
+        }
+    }
+    (acc * (1.0 / m as f64)).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_written_out_stages_are_the_nonzero_weights() {
+        let nonzero =
+            |w: &[f64; STAGES]| -> Vec<usize> { (0..STAGES).filter(|&j| w[j] != 0.0).collect() };
+        assert_eq!(nonzero(&B_DENSE), B_STAGES);
+        assert_eq!(nonzero(&E_DENSE), E_STAGES);
+    }
+}
