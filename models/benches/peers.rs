@@ -315,10 +315,25 @@ fn main() {
             Ok("vern9") => Method::Vern9,
             _ => Method::Dop853,
         };
-        let options = Options::new(tol, tol).with_method(method);
+        let mut options = Options::new(tol, tol).with_method(method);
+        if let Some(v) = std::env::var("COSTATE_PEERS_SAFETY")
+            .ok()
+            .and_then(|v| v.parse().ok())
+        {
+            options.safety = v;
+        }
         let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
         let mut phi = vec![0.0; 100];
         let mut acc = 0.0;
+        let mut y = y0(&LAM0_REF);
+        let out = prop.propagate(0.0, TF, &mut y, &mut [], &mut ()).unwrap();
+        println!(
+            "{method:?} at {tol:.0e}: {} steps ({} rejected), {} evaluations, err {:.1e}",
+            out.stats.accepted,
+            out.stats.rejected,
+            out.stats.evaluations,
+            err_ref(&y)
+        );
         let start = Instant::now();
         for _ in 0..calls {
             let mut y = y0(&LAM0_REF);

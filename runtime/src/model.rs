@@ -209,6 +209,43 @@ pub trait Model: Send + Sync {
             }
         }
     }
+    /// [`Model::rhs`] at four points at once, one per lane of
+    /// [`F64x4`](crate::lanes::F64x4), each at its own time `t.0[l]`
+    /// (four trajectories of [`Vern9x4`](crate::integrate::Vern9x4)); `p`
+    /// is shared. Generated models evaluate the four points in one
+    /// straight-line program over the lanes when every operation acts lane
+    /// by lane (as [`Model::rhs_and_jacobian_sparse_x4`]), and make four
+    /// scalar calls through stack buffers otherwise. The default makes four
+    /// scalar calls (through stack buffers up to 32 equations, allocating
+    /// above).
+    fn rhs_x4(
+        &self,
+        t: crate::lanes::F64x4,
+        y: &[crate::lanes::F64x4],
+        p: &[f64],
+        dy: &mut [crate::lanes::F64x4],
+    ) {
+        const STACK: usize = 32;
+        let dim = self.dim();
+        let (mut ys, mut dys) = ([0.0; STACK], [0.0; STACK]);
+        let (mut yh, mut dyh) = (Vec::new(), Vec::new());
+        let (yl, dyl): (&mut [f64], &mut [f64]) = if dim <= STACK {
+            (&mut ys[..dim], &mut dys[..dim])
+        } else {
+            yh.resize(dim, 0.0);
+            dyh.resize(dim, 0.0);
+            (&mut yh, &mut dyh)
+        };
+        for lane in 0..4 {
+            for (a, b) in yl.iter_mut().zip(y) {
+                *a = b.0[lane];
+            }
+            self.rhs(t.0[lane], yl, p, dyl);
+            for (a, b) in dy.iter_mut().zip(dyl.iter()) {
+                a.0[lane] = *b;
+            }
+        }
+    }
     /// Jacobian `d rhs / d p`, row-major, `dim * n_params` (for parameter unknowns).
     fn param_jacobian(&self, t: f64, y: &[f64], p: &[f64], jac: &mut [f64]);
     /// Value of the Hamiltonian with the control law substituted.

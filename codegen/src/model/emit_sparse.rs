@@ -76,6 +76,7 @@ pub fn emit(d: &Derived) -> TokenStream {
         quote!(_t: f64)
     };
     let x4 = emit_x4(d, &outputs, &used, dim, np, nnz);
+    let rhs_x4 = emit_rhs_x4(d, dim, np);
     let rows = pattern.iter().map(|&(i, _)| Literal::u32_unsuffixed(i));
     let cols = pattern.iter().map(|&(_, j)| Literal::u32_unsuffixed(j));
     let (dim_l, np_l, nnz_l) = (lit(dim), lit(np), lit(nnz));
@@ -97,6 +98,7 @@ pub fn emit(d: &Derived) -> TokenStream {
             #statements
         }
         #x4
+        #rhs_x4
     }
 }
 
@@ -198,6 +200,78 @@ fn emit_x4(
             #reslice
             let dy = &mut dy[..#dim_l];
             let values = &mut values[..#nnz_l];
+            #statements
+        }
+    }
+}
+
+/// `fn rhs_x4`: the right-hand side alone over four lanes, each lane at its
+/// own time (four trajectories of a lane-parallel integrator), or four
+/// scalar calls through stack buffers when an operation is not lane-wise.
+fn emit_rhs_x4(d: &Derived, dim: usize, np: usize) -> TokenStream {
+    let l = &d.lowered;
+    let g = &l.g;
+    let lanes = quote!(::costate_runtime::lanes::F64x4);
+    let (dim_l, np_l) = (lit(dim), lit(np));
+    if !lane_wise(g, &d.rhs) {
+        return quote! {
+            #[inline]
+            fn rhs_x4(&self, t: #lanes, y: &[#lanes], p: &[f64], dy: &mut [#lanes]) {
+                debug_assert_eq!(y.len(), #dim_l);
+                debug_assert_eq!(dy.len(), #dim_l);
+                let (mut yl, mut dyl) = ([0.0_f64; #dim_l], [0.0_f64; #dim_l]);
+                for lane in 0..4 {
+                    for (a, b) in yl.iter_mut().zip(y) {
+                        *a = b.0[lane];
+                    }
+                    ::costate_runtime::Model::rhs(self, t.0[lane], &yl, p, &mut dyl);
+                    for (a, b) in dy.iter_mut().zip(&dyl) {
+                        a.0[lane] = *b;
+                    }
+                }
+            }
+        };
+    }
+    let prog = Program::new(g, &d.rhs);
+    let used = prog.symbols();
+    let read = |s: Sym| -> TokenStream {
+        if let Some(i) = l.y.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(y[#i])
+        } else if let Some(i) = l.p.iter().position(|&x| x == s) {
+            let i = lit(i);
+            quote!(#lanes::splat(p[#i]))
+        } else if s == l.t {
+            quote!(t)
+        } else {
+            quote!(#lanes::splat(f64::NAN))
+        }
+    };
+    let write = |i: usize| {
+        let i = lit(i);
+        quote!(dy[#i])
+    };
+    let statements = prog.emit_dual(&read, &write, &lanes);
+    let mut reslice = TokenStream::new();
+    for (slice, syms) in [(quote!(y), &l.y), (quote!(p), &l.p)] {
+        if used.iter().any(|s| syms.contains(s)) {
+            let n = lit(syms.len());
+            reslice.extend(quote!(let #slice = &#slice[..#n];));
+        }
+    }
+    let t_arg = if used.contains(&l.t) {
+        quote!(t: #lanes)
+    } else {
+        quote!(_t: #lanes)
+    };
+    quote! {
+        #[inline]
+        fn rhs_x4(&self, #t_arg, y: &[#lanes], p: &[f64], dy: &mut [#lanes]) {
+            debug_assert_eq!(y.len(), #dim_l);
+            debug_assert_eq!(p.len(), #np_l);
+            debug_assert_eq!(dy.len(), #dim_l);
+            #reslice
+            let dy = &mut dy[..#dim_l];
             #statements
         }
     }

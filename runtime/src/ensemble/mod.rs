@@ -42,7 +42,8 @@
 
 use std::sync::Mutex;
 
-use crate::integrate::{IntegrationError, Options, Outcome};
+use crate::integrate::{IntegrationError, Method, Options, Outcome, Vern9x4};
+use crate::lanes::F64x4;
 use crate::variational::{Propagator, SensitivityControl};
 use crate::Model;
 
@@ -138,7 +139,11 @@ impl Ensemble {
     /// Propagates `n` states of `model` from `t0` to `t1`: `states` holds
     /// them one after the other (`n * dim`, updated in place), `outcomes`
     /// (`n` long) receives each propagation's result. One [`Propagator`]
-    /// per thread, with these parameters and options.
+    /// per thread, with these parameters and options; with
+    /// [`Method::Vern9`] one four-lane [`Vern9x4`] per thread instead,
+    /// integrating four trajectories per call (each lane takes the steps
+    /// the one-wide Vern9 takes on that trajectory, so the results agree
+    /// with sequential propagation to rounding).
     #[allow(clippy::too_many_arguments)]
     pub fn propagate<M: Model + ?Sized>(
         &self,
@@ -153,6 +158,10 @@ impl Ensemble {
         let dim = model.dim();
         check_len(states.len(), dim, outcomes.len())?;
         Propagator::new(model, params, options.clone())?;
+        if options.method == Method::Vern9 {
+            self.propagate_lanes(model, params, options, t0, t1, states, outcomes);
+            return Ok(());
+        }
         let mut items: Vec<(&mut [f64], &mut Result<Outcome, IntegrationError>)> = states
             .chunks_exact_mut(dim)
             .zip(outcomes.iter_mut())
@@ -163,6 +172,51 @@ impl Ensemble {
             |prop, _, (y, out)| **out = prop.propagate(t0, t1, y, &mut [], &mut ()),
         );
         Ok(())
+    }
+
+    /// [`Ensemble::propagate`] with [`Method::Vern9`]: the threads take
+    /// groups of four trajectories, each group integrated by one
+    /// [`Vern9x4`] call over the model's [`Model::rhs_x4`] (the last group
+    /// padded with copies of its first trajectory, whose results are
+    /// dropped). Arguments checked by the caller.
+    #[allow(clippy::too_many_arguments)]
+    fn propagate_lanes<M: Model + ?Sized>(
+        &self,
+        model: &M,
+        params: &[f64],
+        options: &Options,
+        t0: f64,
+        t1: f64,
+        states: &mut [f64],
+        outcomes: &mut [Result<Outcome, IntegrationError>],
+    ) {
+        let dim = model.dim();
+        let mut groups: Vec<(&mut [f64], &mut [Result<Outcome, IntegrationError>])> = states
+            .chunks_mut(4 * dim)
+            .zip(outcomes.chunks_mut(4))
+            .collect();
+        self.map(
+            &mut groups,
+            || (Vern9x4::new(options.clone()), vec![F64x4::default(); dim]),
+            |(integrator, y), _, (states, outs)| {
+                let active = outs.len();
+                for (i, yi) in y.iter_mut().enumerate() {
+                    for l in 0..4 {
+                        let src = if l < active { l } else { 0 };
+                        yi.0[l] = states[src * dim + i];
+                    }
+                }
+                let mut sys =
+                    |t: F64x4, y: &[F64x4], dy: &mut [F64x4]| model.rhs_x4(t, y, params, dy);
+                let results = integrator.integrate(&mut sys, t0, t1, y, active);
+                for (l, (out, res)) in outs.iter_mut().zip(results).enumerate() {
+                    for (i, yi) in y.iter().enumerate() {
+                        states[l * dim + i] = yi.0[l];
+                    }
+                    *out = res;
+                }
+            },
+        );
     }
 
     /// Propagates `n` states with their state transition matrices: like
