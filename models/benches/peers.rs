@@ -322,6 +322,36 @@ fn main() {
         {
             options.safety = v;
         }
+        if let Some(reps) = std::env::var("COSTATE_PEERS_FIXED_ENS")
+            .ok()
+            .and_then(|v| v.parse::<usize>().ok())
+        {
+            // Fixed ensemble work on one thread: `reps` times the 1000
+            // trajectories of section 4 (CPU time by /usr/bin/time).
+            let lams = ensemble_costates(1000);
+            let mut states0 = Vec::with_capacity(10_000);
+            for lam in &lams {
+                states0.extend_from_slice(&y0(lam));
+            }
+            let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..1000)
+                .map(|_| Err(IntegrationError::InvalidOption))
+                .collect();
+            let mut states = states0.clone();
+            let start = Instant::now();
+            for _ in 0..reps {
+                states.copy_from_slice(&states0);
+                Ensemble::new(1)
+                    .propagate(model, &PARAMS, &options, 0.0, TF, &mut states, &mut outs)
+                    .unwrap();
+            }
+            println!(
+                "{reps} x 1000 trajectories ({method:?}, {tol:.0e}, safety {}), wall {:.3} s, max err of the first {:.1e}",
+                options.safety,
+                start.elapsed().as_secs_f64(),
+                err_ref(&states[..10]).max(0.0)
+            );
+            return;
+        }
         let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
         let mut phi = vec![0.0; 100];
         let mut acc = 0.0;
@@ -375,9 +405,16 @@ fn main() {
         if beta != 0.0 {
             println!("(step-size controller with beta = {beta})\n");
         }
-        for method in [Method::Dop853, Method::Vern9] {
+        // (method, safety factor of the step-size controller)
+        let configs = [
+            (Method::Dop853, 0.9),
+            (Method::Vern9, 0.9),
+            (Method::Vern9, 0.7),
+        ];
+        for (method, safety) in configs {
             for tol in tols {
-                let options = Options::new(tol, tol).with_beta(beta).with_method(method);
+                let mut options = Options::new(tol, tol).with_beta(beta).with_method(method);
+                options.safety = safety;
                 let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
                 let mut y = yref;
                 match prop.propagate(0.0, TF, &mut y, &mut [], &mut ()) {
@@ -388,32 +425,34 @@ fn main() {
                         });
                         let err = err_ref(&y);
                         println!(
-                            "| {method:?} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                            "| {method:?}, safety {safety} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
                             out.stats.accepted,
                             out.stats.rejected,
                             fmt(med),
                             fmt(min)
                         );
-                        rows_1a.push((method, tol, med, err));
+                        rows_1a.push(((method, safety), tol, med, err));
                     }
-                    Err(e) => println!("| {method:?} | {tol:.0e} | fails: {e} | | |"),
+                    Err(e) => {
+                        println!("| {method:?}, safety {safety} | {tol:.0e} | fails: {e} | | |")
+                    }
                 }
             }
         }
         for target in [7.1e-10, 2.4e-13, 4.4e-15] {
             // The cheapest setting that reaches the error heyoka reaches at its
             // 1e-8, 1e-12 and (with the STM) tightest settings, per method.
-            for method in [Method::Dop853, Method::Vern9] {
+            for config in configs {
                 match rows_1a
                     .iter()
-                    .filter(|r| r.0 == method && r.3 <= target)
+                    .filter(|r| r.0 == config && r.3 <= target)
                     .min_by(|a, b| a.2 .0.total_cmp(&b.2 .0))
                 {
                     Some((_, tol, med, err)) => println!(
-                        "\nat err <= {target:.1e}, {method:?}: rtol {tol:.0e}, {} (err {err:.1e})",
+                        "\nat err <= {target:.1e}, {config:?}: rtol {tol:.0e}, {} (err {err:.1e})",
                         fmt(*med)
                     ),
-                    None => println!("\nat err <= {target:.1e}, {method:?}: not reached"),
+                    None => println!("\nat err <= {target:.1e}, {config:?}: not reached"),
                 }
             }
         }
@@ -643,6 +682,7 @@ fn main() {
         println!("| what | rtol = atol | threads | trajectories/s median (min time for all) | / 1 thread | err central x(tf) | max diff vs sequential |");
         println!("|---|---|---|---|---|---|---|");
         let threads_avail = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let run_only_lanes = std::env::var_os("COSTATE_PEERS_LANES_ONLY").is_some();
         let mut states0 = Vec::with_capacity(n * 10);
         for lam in &lams {
             states0.extend_from_slice(&y0(lam));
@@ -651,26 +691,69 @@ fn main() {
             rtol: tol,
             atol: tol,
         };
-        // (label, tolerance, STM control or None for the 10 equations alone)
-        let cases: [(&str, f64, Option<SensitivityControl>); 7] = [
-            ("state+costate (10)", 1e-13, None),
-            ("state+costate (10)", 1e-12, None),
-            ("state+costate (10)", 1e-10, None),
+        // (label, tolerance, STM control or None for the 10 equations
+        // alone, method, controller safety factor)
+        let dop = Method::Dop853;
+        let cases: [(&str, f64, Option<SensitivityControl>, Method, f64); 10] = [
+            ("state+costate (10)", 1e-13, None, dop, 0.9),
+            ("state+costate (10)", 1e-12, None, dop, 0.9),
+            ("state+costate (10)", 1e-10, None, dop, 0.9),
+            (
+                "state+costate (10), Vern9 x4 lanes",
+                1e-12,
+                None,
+                Method::Vern9,
+                0.7,
+            ),
+            (
+                "state+costate (10), Vern9 x4 lanes",
+                5e-13,
+                None,
+                Method::Vern9,
+                0.9,
+            ),
+            (
+                "state+costate (10), Vern9 x4 lanes",
+                1e-10,
+                None,
+                Method::Vern9,
+                0.7,
+            ),
             (
                 "+ full STM (110), default control",
                 1e-12,
                 Some(SensitivityControl::default()),
+                dop,
+                0.9,
             ),
-            ("+ full STM (110), included", 5e-14, Some(include(5e-14))),
+            (
+                "+ full STM (110), included",
+                5e-14,
+                Some(include(5e-14)),
+                dop,
+                0.9,
+            ),
             (
                 "+ full STM (110), default control",
                 1e-8,
                 Some(SensitivityControl::default()),
+                dop,
+                0.9,
             ),
-            ("+ full STM (110), included", 1e-10, Some(include(1e-10))),
+            (
+                "+ full STM (110), included",
+                1e-10,
+                Some(include(1e-10)),
+                dop,
+                0.9,
+            ),
         ];
-        for (label, tol, control) in cases {
-            let options = Options::new(tol, tol);
+        for (label, tol, control, method, safety) in cases {
+            let mut options = Options::new(tol, tol).with_method(method);
+            options.safety = safety;
+            if run_only_lanes && method != Method::Vern9 {
+                continue;
+            }
             let mut outs: Vec<Result<Outcome, IntegrationError>> = (0..n)
                 .map(|_| Err(IntegrationError::InvalidOption))
                 .collect();
@@ -702,6 +785,15 @@ fn main() {
             let mut seq = states0.clone();
             go(Ensemble::new(1), &mut seq, &mut outs);
             assert!(outs.iter().all(|o| o.is_ok()));
+            if control.is_none() {
+                // Sequential here means one scalar propagator, trajectory
+                // after trajectory (for Vern9, not the lanes).
+                let mut prop = Propagator::new(model, &PARAMS, options.clone()).unwrap();
+                seq.copy_from_slice(&states0);
+                for y in seq.chunks_exact_mut(10) {
+                    prop.propagate(0.0, TF, y, &mut [], &mut ()).unwrap();
+                }
+            }
             let mut base = None;
             for threads in [1, threads_avail] {
                 let mut states = states0.clone();
