@@ -24,6 +24,13 @@ pub(crate) trait Lane:
     fn abs(self) -> Self;
     fn max(self, o: Self) -> Self;
     fn sqrt(self) -> Self;
+    /// Called once per component in the kernels' loops over components.
+    /// For four lanes it keeps LLVM's loop vectorizer from widening the
+    /// loop across components (it would interleave two components' lanes
+    /// and spend the step in shuffles); each component's four lanes are
+    /// then one vector operation.
+    #[inline(always)]
+    fn per_component() {}
 }
 
 impl Lane for f64 {
@@ -56,6 +63,16 @@ impl Lane for f64 {
 
 impl Lane for F64x4 {
     const LANES: usize = 4;
+    #[inline(always)]
+    fn per_component() {
+        // An empty asm statement cannot be widened by the vectorizer; it
+        // emits no instruction.
+        #[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+        // SAFETY: an empty asm block has no effect.
+        unsafe {
+            std::arch::asm!("", options(nomem, nostack, preserves_flags));
+        }
+    }
     #[inline(always)]
     fn splat(v: f64) -> Self {
         F64x4::splat(v)

@@ -43,6 +43,7 @@ impl<F> OdeSystemX4 for F
 where
     F: FnMut(crate::lanes::F64x4, &[crate::lanes::F64x4], &mut [crate::lanes::F64x4]),
 {
+    #[inline(always)]
     fn rhs(
         &mut self,
         t: crate::lanes::F64x4,

@@ -113,8 +113,61 @@ fn initial_step<T: Lane, F: FnMut(T, &[T], &mut [T])>(
 /// validated, `controlled` components in the norm). `on_step(t_old, t,
 /// y_old, y_new)` sees every accepted step of a one-wide integration (it is
 /// not called for lanes).
+///
+/// On x86-64 processors with AVX the step runs in a copy of the code
+/// compiled for AVX (four-wide vector operations where the baseline target
+/// has two-wide ones), chosen at run time. Rust does not contract `a * b + c`
+/// into a fused multiply-add, so both copies round alike and give the same
+/// results bit for bit.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drive<T: Lane, F, O>(
+    work: &mut Work<T>,
+    options: &Options,
+    controlled: usize,
+    eval: &mut F,
+    t0: f64,
+    t1: f64,
+    y: &mut [T],
+    active: usize,
+    on_step: &mut O,
+) -> LaneResults
+where
+    F: FnMut(T, &[T], &mut [T]),
+    O: FnMut(f64, f64, &[T], &[T]) -> Flow,
+{
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX (checked just above).
+        return unsafe { drive_avx(work, options, controlled, eval, t0, t1, y, active, on_step) };
+    }
+    drive_body(work, options, controlled, eval, t0, t1, y, active, on_step)
+}
+
+/// [`drive_body`] compiled with AVX enabled (the kernels are inlined into it).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn drive_avx<T: Lane, F, O>(
+    work: &mut Work<T>,
+    options: &Options,
+    controlled: usize,
+    eval: &mut F,
+    t0: f64,
+    t1: f64,
+    y: &mut [T],
+    active: usize,
+    on_step: &mut O,
+) -> LaneResults
+where
+    F: FnMut(T, &[T], &mut [T]),
+    O: FnMut(f64, f64, &[T], &[T]) -> Flow,
+{
+    drive_body(work, options, controlled, eval, t0, t1, y, active, on_step)
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn drive_body<T: Lane, F, O>(
     work: &mut Work<T>,
     options: &Options,
     controlled: usize,

@@ -18,6 +18,7 @@ fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n
     let row = &A_DENSE[S];
     assert!(k.len() >= S * n && out.len() >= n && y.len() >= n);
     for i in 0..n {
+        T::per_component();
         let mut acc = T::splat(0.0);
         for (j, &a) in row.iter().enumerate().take(S) {
             if a != 0.0 {
@@ -41,16 +42,21 @@ pub(crate) fn stages<T: Lane, F: FnMut(T, &[T], &mut [T])>(
     n: usize,
     eval: &mut F,
 ) {
-    macro_rules! stage {
-        ($($s:literal)*) => {$(
-            {
-                let (done, rest) = k.split_at_mut($s * n);
-                stage_input::<T, $s>(y_tmp, y, h, done, n);
-                eval(t + h * C[$s], y_tmp, &mut rest[..n]);
-            }
-        )*};
+    // One call site for `eval`, so that the right-hand side is inlined
+    // once (not fifteen times) into the step.
+    for s in 1..STAGES {
+        let (done, rest) = k.split_at_mut(s * n);
+        macro_rules! stage {
+            ($($s:literal)*) => {
+                match s {
+                    $($s => stage_input::<T, $s>(y_tmp, y, h, done, n),)*
+                    _ => unreachable!("Vern9 has 16 stages"),
+                }
+            };
+        }
+        stage!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
+        eval(t + h * C[s], y_tmp, &mut rest[..n]);
     }
-    stage!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
 }
 
 /// The stages with a nonzero weight in [`B_DENSE`] and in [`E_DENSE`]
@@ -68,6 +74,7 @@ pub(crate) fn solution<T: Lane>(y_new: &mut [T], err: &mut [T], y: &[T], h: T, k
     // STAGES * n entries (asserted).
     let at = |j: usize, i: usize| unsafe { *k.get_unchecked(j * n + i) };
     for i in 0..n {
+        T::per_component();
         let mut b = T::splat(0.0);
         for j in B_STAGES {
             b = b + at(j, i) * B_DENSE[j];
@@ -119,6 +126,7 @@ fn block_norm<T: Lane>(
     match (&options.rtol, &options.atol) {
         (Tol::Scalar(rtol), Tol::Scalar(atol)) => {
             for ((e, a), b) in err.iter().zip(y).zip(y_new) {
+                T::per_component();
                 let q = *e / (T::splat(*atol) + a.abs().max(b.abs()) * *rtol);
                 acc = acc + q * q;
             }
