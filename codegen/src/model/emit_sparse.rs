@@ -264,8 +264,10 @@ fn emit_rhs_x4(d: &Derived, dim: usize, np: usize) -> TokenStream {
     } else {
         quote!(_t: #lanes)
     };
+    // Inlined into the integrator's step, which may be compiled for wider
+    // vectors than the baseline target (see `costate_runtime::integrate`).
     quote! {
-        #[inline]
+        #[inline(always)]
         fn rhs_x4(&self, #t_arg, y: &[#lanes], p: &[f64], dy: &mut [#lanes]) {
             debug_assert_eq!(y.len(), #dim_l);
             debug_assert_eq!(p.len(), #np_l);

@@ -206,8 +206,7 @@ impl Ensemble {
                         yi.0[l] = states[src * dim + i];
                     }
                 }
-                let mut sys =
-                    |t: F64x4, y: &[F64x4], dy: &mut [F64x4]| model.rhs_x4(t, y, params, dy);
+                let mut sys = ModelX4 { model, params };
                 let results = integrator.integrate(&mut sys, t0, t1, y, active);
                 for (l, (out, res)) in outs.iter_mut().zip(results).enumerate() {
                     for (i, yi) in y.iter().enumerate() {
@@ -256,6 +255,20 @@ impl Ensemble {
             |prop, _, ((y, phi), out)| **out = prop.propagate_stm(t0, t1, y, phi, &mut []),
         );
         Ok(())
+    }
+}
+
+/// A model's four-wide right-hand side with its parameters, called inline
+/// by the integrator (a closure's call is left to the optimizer).
+struct ModelX4<'a, M: ?Sized> {
+    model: &'a M,
+    params: &'a [f64],
+}
+
+impl<M: Model + ?Sized> crate::integrate::OdeSystemX4 for ModelX4<'_, M> {
+    #[inline(always)]
+    fn rhs(&mut self, t: F64x4, y: &[F64x4], dy: &mut [F64x4]) {
+        self.model.rhs_x4(t, y, self.params, dy)
     }
 }
 

@@ -15,6 +15,7 @@
 //! [`IntegrationError::Unsupported`].
 
 use super::lane::Lane;
+pub(crate) use super::vern9_kernel::Eval;
 use super::vern9_kernel::{error_norm, solution, stages};
 use super::vern9_tableau::STAGES;
 use super::{Flow, IntegrationError, Options, Outcome, Stats, Stop};
@@ -49,7 +50,7 @@ fn lane_finite<T: Lane>(v: &[T], l: usize) -> bool {
 /// the sizes of `f` and of its change over an explicit Euler trial step.
 /// Uses one evaluation (into `k[n..2n]`, overwritten by the first step).
 #[allow(clippy::too_many_arguments)]
-fn initial_step<T: Lane, F: FnMut(T, &[T], &mut [T])>(
+fn initial_step<T: Lane, F: Eval<T> + ?Sized>(
     work: &mut Work<T>,
     eval: &mut F,
     options: &Options,
@@ -84,7 +85,7 @@ fn initial_step<T: Lane, F: FnMut(T, &[T], &mut [T])>(
     for ((o, yi), fi) in work.y_tmp.iter_mut().zip(y).zip(f0.iter()) {
         *o = *yi + dh * *fi;
     }
-    eval(T::splat(t0) + dh, &work.y_tmp, f1);
+    eval.eval(T::splat(t0) + dh, &work.y_tmp, f1);
     let mut der2 = T::splat(0.0);
     for i in 0..controlled {
         let sk = T::splat(atol.at(i)) + y[i].abs() * rtol.at(i);
@@ -132,7 +133,7 @@ pub(crate) fn drive<T: Lane, F, O>(
     on_step: &mut O,
 ) -> LaneResults
 where
-    F: FnMut(T, &[T], &mut [T]),
+    F: Eval<T> + ?Sized,
     O: FnMut(f64, f64, &[T], &[T]) -> Flow,
 {
     #[cfg(target_arch = "x86_64")]
@@ -159,7 +160,7 @@ unsafe fn drive_avx<T: Lane, F, O>(
     on_step: &mut O,
 ) -> LaneResults
 where
-    F: FnMut(T, &[T], &mut [T]),
+    F: Eval<T> + ?Sized,
     O: FnMut(f64, f64, &[T], &[T]) -> Flow,
 {
     drive_body(work, options, controlled, eval, t0, t1, y, active, on_step)
@@ -179,7 +180,7 @@ fn drive_body<T: Lane, F, O>(
     on_step: &mut O,
 ) -> LaneResults
 where
-    F: FnMut(T, &[T], &mut [T]),
+    F: Eval<T> + ?Sized,
     O: FnMut(f64, f64, &[T], &[T]) -> Flow,
 {
     let n = y.len();
@@ -207,7 +208,7 @@ where
     let mut stats = [Stats::default(); 4];
     let dir = (t1 - t0).signum();
 
-    eval(T::splat(t0), y, &mut work.k[..n]);
+    eval.eval(T::splat(t0), y, &mut work.k[..n]);
     for l in 0..active {
         if !done[l] {
             stats[l].evaluations += 1;
@@ -286,7 +287,7 @@ where
             hv.set_lane(l, if done[l] { 0.0 } else { h[l] });
         }
         if need_k0 {
-            eval(tv, y, &mut work.k[..n]);
+            eval.eval(tv, y, &mut work.k[..n]);
             for l in 0..active {
                 if done[l] {
                     continue;
@@ -374,7 +375,7 @@ where
 }
 
 /// `steps` equal steps without error control (for convergence-order tests).
-pub(crate) fn fixed_steps<T: Lane, F: FnMut(T, &[T], &mut [T])>(
+pub(crate) fn fixed_steps<T: Lane, F: Eval<T> + ?Sized>(
     work: &mut Work<T>,
     eval: &mut F,
     t0: f64,
@@ -387,7 +388,7 @@ pub(crate) fn fixed_steps<T: Lane, F: FnMut(T, &[T], &mut [T])>(
     let h = (t1 - t0) / steps as f64;
     for step in 0..steps {
         let t = T::splat(t0 + step as f64 * h);
-        eval(t, y, &mut work.k[..n]);
+        eval.eval(t, y, &mut work.k[..n]);
         stages(&mut work.k, &mut work.y_tmp, y, t, T::splat(h), n, eval);
         solution(&mut work.y_new, &mut work.err, y, T::splat(h), &work.k, n);
         y.copy_from_slice(&work.y_new);

@@ -12,6 +12,20 @@ use super::lane::Lane;
 use super::vern9_tableau::{A_DENSE, B_DENSE, C, E_DENSE, STAGES};
 use super::{Options, Tol};
 
+/// The right-hand side as the kernels call it: a closure, or a wrapper
+/// whose call is forced inline (so that, in the AVX copy of the step, the
+/// model is compiled for AVX too).
+pub(crate) trait Eval<T> {
+    fn eval(&mut self, t: T, y: &[T], dy: &mut [T]);
+}
+
+impl<T, F: FnMut(T, &[T], &mut [T])> Eval<T> for F {
+    #[inline(always)]
+    fn eval(&mut self, t: T, y: &[T], dy: &mut [T]) {
+        self(t, y, dy)
+    }
+}
+
 /// `out = y + h sum_j A[S][j] k_j` (`k` holds stages `0..S`, `n` each).
 #[inline(always)]
 fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
@@ -33,7 +47,7 @@ fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n
 /// Stages `1..16` (stage 0, `f(t, y)`, is in `k[..n]`); `eval(t, y, dy)`
 /// is the right-hand side.
 #[inline(always)]
-pub(crate) fn stages<T: Lane, F: FnMut(T, &[T], &mut [T])>(
+pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized>(
     k: &mut [T],
     y_tmp: &mut [T],
     y: &[T],
@@ -55,7 +69,7 @@ pub(crate) fn stages<T: Lane, F: FnMut(T, &[T], &mut [T])>(
             };
         }
         stage!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
-        eval(t + h * C[s], y_tmp, &mut rest[..n]);
+        eval.eval(t + h * C[s], y_tmp, &mut rest[..n]);
     }
 }
 

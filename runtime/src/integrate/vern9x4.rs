@@ -4,6 +4,16 @@ use super::vern9::{self, LaneResults};
 use super::{Flow, IntegrationError, OdeSystemX4, Options, Outcome};
 use crate::lanes::F64x4;
 
+/// The four-wide system as the kernels call it, inlined into the step.
+struct Lanes<'a, S: ?Sized>(&'a mut S);
+
+impl<S: OdeSystemX4 + ?Sized> vern9::Eval<F64x4> for Lanes<'_, S> {
+    #[inline(always)]
+    fn eval(&mut self, t: F64x4, y: &[F64x4], dy: &mut [F64x4]) {
+        self.0.rhs(t, y, dy)
+    }
+}
+
 /// Vern9 ([`Method::Vern9`](super::Method::Vern9)) on four trajectories at
 /// once, one per lane of [`F64x4`]: every stage is one call of the
 /// four-wide right-hand side, and the stage combinations act on the four
@@ -52,12 +62,11 @@ impl Vern9x4 {
             Ok(c) => c,
             Err(e) => return std::array::from_fn(|_| Err(e.clone())),
         };
-        let mut eval = |t: F64x4, y: &[F64x4], dy: &mut [F64x4]| sys.rhs(t, y, dy);
         let results: LaneResults = vern9::drive(
             &mut self.work,
             &self.options,
             controlled,
-            &mut eval,
+            &mut Lanes(sys),
             t0,
             t1,
             y,
