@@ -483,7 +483,7 @@ impl Dop853 {
                 what: "dense output with Vern9",
             });
         }
-        let mut eval = |t: f64, y: &[f64], dy: &mut [f64]| sys.rhs(t, y, dy);
+        let mut eval = vern9::Scalar(sys);
         let mut on_step = |t_old: f64, t: f64, y_old: &[f64], y_new: &[f64]| {
             observer.on_step(&StepView {
                 t_old,

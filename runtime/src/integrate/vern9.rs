@@ -20,6 +20,16 @@ use super::vern9_kernel::{error_norm, solution, stages};
 use super::vern9_tableau::STAGES;
 use super::{Flow, IntegrationError, Options, Outcome, Stats, Stop};
 
+/// A one-wide system as the kernels call it, inlined into the step.
+pub(crate) struct Scalar<'a, S: ?Sized>(pub &'a mut S);
+
+impl<S: super::OdeSystem + ?Sized> Eval<f64> for Scalar<'_, S> {
+    #[inline(always)]
+    fn eval(&mut self, t: f64, y: &[f64], dy: &mut [f64]) {
+        self.0.rhs(t, y, dy)
+    }
+}
+
 /// The buffers of one integrator width.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Work<T> {
