@@ -191,7 +191,7 @@ impl Ensemble {
         outcomes: &mut [Result<Outcome, IntegrationError>],
     ) {
         let dim = model.dim();
-        let mut groups: Vec<(&mut [f64], &mut [Result<Outcome, IntegrationError>])> = states
+        let mut groups: Vec<(&mut [f64], &mut [Outcomes])> = states
             .chunks_mut(4 * dim)
             .zip(outcomes.chunks_mut(4))
             .collect();
@@ -257,6 +257,8 @@ impl Ensemble {
         Ok(())
     }
 }
+
+type Outcomes = Result<Outcome, IntegrationError>;
 
 /// A model's four-wide right-hand side with its parameters, called inline
 /// by the integrator (a closure's call is left to the optimizer).

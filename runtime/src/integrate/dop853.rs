@@ -387,7 +387,8 @@ impl Dop853 {
 
     /// Integrates with `steps` equal steps and no error control (for
     /// convergence-order tests). The observer sees every step, with dense
-    /// output if it asks for it.
+    /// output if it asks for it (DOP853; with [`Method::Vern9`] it is not
+    /// called, and asking for dense output is refused).
     pub fn fixed_steps<S: OdeSystem + ?Sized, O: Observer + ?Sized>(
         &mut self,
         sys: &mut S,

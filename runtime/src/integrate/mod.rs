@@ -1,5 +1,6 @@
 //! Numerical integration of `y' = f(t, y)`: adaptive DOP853 with dense output
-//! and event location, and a fixed-step RK4 for tests.
+//! and event location, adaptive Vern9 (one or four trajectories per call),
+//! and a fixed-step RK4 for tests.
 //!
 //! # Why not a crate
 //!
@@ -42,6 +43,15 @@
 //! * [`Options`]: scalar or vector `rtol`/`atol`, which components are error
 //!   controlled, step limits.
 //! * [`Rk4`]: fixed steps, no error control.
+//! * [`Method::Vern9`] (`Options::with_method`): Verner's 9(8) pair instead
+//!   of DOP853, fewer evaluations at tight tolerances; no dense output, so
+//!   no events (refused with [`IntegrationError::Unsupported`]).
+//! * [`Vern9x4`]: Vern9 on four trajectories at once over
+//!   [`F64x4`](crate::lanes::F64x4) lanes ([`OdeSystemX4`],
+//!   [`Model::rhs_x4`](crate::Model::rhs_x4)), each lane with its own steps;
+//!   used by [`Ensemble`](crate::ensemble::Ensemble) with `Method::Vern9`.
+//!   On x86-64 processors with AVX the Vern9 step runs in a copy compiled
+//!   for AVX, chosen at run time (same rounding, same results).
 //!
 //! The integrator owns its workspace (sized to the largest dimension seen):
 //! a call allocates nothing once it has run at that dimension.

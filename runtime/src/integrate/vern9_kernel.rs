@@ -58,7 +58,7 @@ pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized>(
 ) {
     // One call site for `eval`, so that the right-hand side is inlined
     // once (not fifteen times) into the step.
-    for s in 1..STAGES {
+    for (s, &c) in C.iter().enumerate().skip(1) {
         let (done, rest) = k.split_at_mut(s * n);
         macro_rules! stage {
             ($($s:literal)*) => {
@@ -69,7 +69,7 @@ pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized>(
             };
         }
         stage!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15);
-        eval.eval(t + h * C[s], y_tmp, &mut rest[..n]);
+        eval.eval(t + h * c, y_tmp, &mut rest[..n]);
     }
 }
 
