@@ -108,3 +108,43 @@ fn plain_integration_allocates_nothing_after_warm_up() {
     });
     assert_eq!(n, 0);
 }
+
+#[test]
+fn vern9_one_wide_and_four_wide_allocate_nothing_after_warm_up() {
+    use costate_runtime::integrate::{Method, Vern9x4};
+    use costate_runtime::lanes::F64x4;
+    use costate_runtime::Model;
+    let p = [1.0, 0.0, 0.0, 0.0];
+    let y0 = periapsis_state(1.0, 1.0, 0.3, 0.4, [0.3, -0.2, 0.1, 0.5, 0.4, -0.6]);
+    let options = Options::new(1e-12, 1e-12).with_method(Method::Vern9);
+    let mut prop = Propagator::new(&Kepler, &p, options.clone()).unwrap();
+    let mut y = y0;
+    prop.propagate(0.0, 5.0, &mut y, &mut [], &mut ()).unwrap();
+    let mut phi = vec![0.0; 144];
+    prop.propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut [])
+        .unwrap();
+    let mut lanes = Vern9x4::new(options);
+    let start: Vec<F64x4> = y0.iter().map(|&v| F64x4::splat(v)).collect();
+    let mut y4 = start.clone();
+    let mut sys = |t: F64x4, y: &[F64x4], dy: &mut [F64x4]| Kepler.rhs_x4(t, y, &p, dy);
+    lanes.integrate(&mut sys, 0.0, 5.0, &mut y4, 4);
+    let mut steps = 0;
+    let n = allocations(|| {
+        for _ in 0..3 {
+            y = y0;
+            steps += prop
+                .propagate(0.0, 5.0, &mut y, &mut [], &mut ())
+                .unwrap()
+                .stats
+                .accepted;
+            y = y0;
+            prop.propagate_stm(0.0, 5.0, &mut y, &mut phi, &mut [])
+                .unwrap();
+            y4.copy_from_slice(&start);
+            let r = lanes.integrate(&mut sys, 0.0, 5.0, &mut y4, 4);
+            steps += r[0].as_ref().unwrap().stats.accepted;
+        }
+    });
+    assert!(steps > 30, "the propagations did work ({steps} steps)");
+    assert_eq!(n, 0, "{n} allocations in Vern9 propagations");
+}
