@@ -22,7 +22,6 @@ pub(crate) struct VariationalSystem<'a, M: Model + ?Sized, I: Inputs + ?Sized> {
 }
 
 impl<M: Model + ?Sized, I: Inputs + ?Sized> OdeSystem for VariationalSystem<'_, M, I> {
-    #[inline]
     fn rhs(&mut self, t: f64, z: &[f64], dz: &mut [f64]) {
         let dim = self.dim;
         self.inputs.fill(t, self.p);
