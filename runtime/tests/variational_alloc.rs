@@ -127,7 +127,8 @@ fn vern9_one_wide_and_four_wide_allocate_nothing_after_warm_up() {
     let start: Vec<F64x4> = y0.iter().map(|&v| F64x4::splat(v)).collect();
     let mut y4 = start.clone();
     let mut sys = |t: F64x4, y: &[F64x4], dy: &mut [F64x4]| Kepler.rhs_x4(t, y, &p, dy);
-    lanes.integrate(&mut sys, 0.0, 5.0, &mut y4, 4);
+    let warm = lanes.integrate(&mut sys, 0.0, 5.0, &mut y4, 4);
+    assert!(warm.iter().all(|r| r.is_ok()), "{warm:?}");
     let mut steps = 0;
     let n = allocations(|| {
         for _ in 0..3 {
