@@ -665,3 +665,33 @@ fn the_true_anomaly_at_a_circular_departure_follows_5_13() {
     assert!(f < 0.0 && f > -std::f64::consts::PI);
     assert!((f - expected).abs() < 1e-4, "{f} vs {expected}");
 }
+
+/// "One or more burns" (item 5 of the issue): the same declaration with the
+/// coast and the second burn removed (fixture `veubeke-one-burn.toml`) reaches
+/// an orbit whose pericenter is on the departure circle from the section-5
+/// initial values, with the arrival z, e and the final relight condition met,
+/// at a characteristic velocity a little above the impulsive tangential burn's.
+#[test]
+fn a_single_burn_transfer_converges_from_the_section_5_initial_values() {
+    let mut m = missions::Mission::from_toml(
+        "veubeke-one-burn.toml",
+        include_str!("veubeke-one-burn.toml"),
+    )
+    .unwrap();
+    m.options.table = false;
+    let (o, _) = m.solve().unwrap();
+    assert!(o.converged, "{:?}\n{}", o.error, o.report);
+    assert!(o.residual_norm < 1e-10, "{}", o.residual_norm);
+    let f = |n: &str| o.figure(n).unwrap();
+    // apocenter 1.2, pericenter 1: p = 2 * 1.2 / 2.2, e = 0.2 / 2.2
+    let p: f64 = 2.0 * 1.2 / 2.2;
+    assert!((f("z_f") - 1.0 / p.sqrt()).abs() < 1e-10, "{}", f("z_f"));
+    assert!((f("e_f") - 0.2 / 2.2).abs() < 1e-10, "{}", f("e_f"));
+    assert!(f("relight_f").abs() < 1e-10, "{}", f("relight_f"));
+    let impulsive = p.sqrt() - 1.0;
+    let phi = f("phi_total");
+    assert!(
+        phi > impulsive && phi < 1.01 * impulsive,
+        "phi_total {phi} against the impulsive {impulsive}"
+    );
+}
