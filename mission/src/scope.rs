@@ -7,6 +7,7 @@
 //! parameters), then the unknowns (where the context allows them), then the
 //! settings.
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 
 use costate_codegen::model::lower::Value;
@@ -17,6 +18,7 @@ use costate_codegen::{ExprId, Graph, Sym, SymKind, Vec3};
 use costate_runtime::Model;
 
 use crate::error::line_of;
+
 use crate::spec::Text;
 use crate::tape::Tape;
 use crate::MissionError;
@@ -29,6 +31,10 @@ pub struct Source {
     /// The mission's `[define]` entries, parsed and expanded in order (see
     /// [`Source::define`]).
     pub defines: Vec<(String, Expr)>,
+    /// Every expression text parsed so far, by its text: a plan is built for
+    /// every solve and continuation step from the same texts, and parsing
+    /// them again was a large part of a plan build.
+    parsed: RefCell<HashMap<String, Expr>>,
 }
 
 /// `e` with every name that `defines` lists replaced by its expression.
@@ -101,6 +107,7 @@ impl Source {
             file: file.into(),
             text: text.into(),
             defines: Vec::new(),
+            parsed: RefCell::default(),
         }
     }
 
@@ -122,6 +129,17 @@ impl Source {
     }
 
     fn parse_raw(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
+        if let Some(e) = self.parsed.borrow().get(t.get_ref()) {
+            return Ok(e.clone());
+        }
+        let e = self.parse_text(t, item)?;
+        self.parsed
+            .borrow_mut()
+            .insert(t.get_ref().clone(), e.clone());
+        Ok(e)
+    }
+
+    fn parse_text(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
         let text = t.get_ref();
         let at = |e: costate_codegen::model::parse::TextError| {
             let line = self.line(t);
