@@ -2,6 +2,7 @@
 
 /// Hand-written reference implementations of the papers' printed equations.
 pub mod de_veubeke;
+pub mod model_point;
 pub mod point;
 pub mod polar_cartesian;
 pub mod tm_x67886;

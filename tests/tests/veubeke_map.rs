@@ -19,6 +19,7 @@ use costate_runtime::integrate::Options;
 use costate_runtime::shooting::{Arc, End, Problem};
 use costate_runtime::Model;
 use costate_tests::de_veubeke as dv;
+use costate_tests::model_point::{max_rel, rel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -58,19 +59,6 @@ fn random_polar(rng: &mut StdRng) -> ModelPoint {
         y,
         p: polar_params(rng.random_range(0.05..0.5), rng.random_range(0.3..1.5), 1.0),
     }
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / (1.0 + a.abs().max(b.abs()))
-}
-
-fn max_rel(a: &ModelPoint, b: &ModelPoint) -> f64 {
-    assert_eq!(a.y.len(), b.y.len());
-    let mut m = rel(a.t, b.t);
-    for (x, y) in a.y.iter().zip(&b.y).chain(a.p.iter().zip(&b.p)) {
-        m = m.max(rel(*x, *y));
-    }
-    m
 }
 
 #[test]

@@ -13,22 +13,10 @@ use costate_runtime::dual_check::{sample_points, Ranges};
 use costate_runtime::integrate::Options;
 use costate_runtime::shooting::{Arc, End, Problem};
 use costate_runtime::Model;
+use costate_tests::model_point::{max_rel, rel};
 
 fn model(name: &str) -> &'static dyn Model {
     registry::find(name).expect("registered")
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / (1.0 + a.abs().max(b.abs()))
-}
-
-fn max_rel(a: &ModelPoint, b: &ModelPoint) -> f64 {
-    assert_eq!(a.y.len(), b.y.len());
-    let mut m = rel(a.t, b.t);
-    for (x, y) in a.y.iter().zip(&b.y).chain(a.p.iter().zip(&b.p)) {
-        m = m.max(rel(*x, *y));
-    }
-    m
 }
 
 #[test]
