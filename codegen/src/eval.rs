@@ -1,6 +1,6 @@
 //! The interpreter: reference semantics for the emitted code and the tests.
 
-use std::collections::HashMap;
+use crate::fast_hash::FastMap;
 
 use crate::ir::{ExprId, Graph, Node, Sym};
 
@@ -12,7 +12,7 @@ impl Graph {
 
     /// Values of several roots, sharing the evaluation of common nodes.
     pub fn eval_all(&self, roots: &[ExprId], env: &dyn Fn(Sym) -> f64) -> Vec<f64> {
-        let mut val: HashMap<ExprId, f64> = HashMap::new();
+        let mut val: FastMap<ExprId, f64> = FastMap::default();
         for n in self.reachable(roots) {
             let v = eval_node(self.node(n), env, |c| val[&c]);
             val.insert(n, v);

@@ -7,7 +7,7 @@
 //! pass (differentiation, substitution, evaluation, scheduling) run as a plain
 //! loop instead of a recursion.
 
-use std::collections::HashMap;
+use crate::fast_hash::FastMap;
 use std::hash::{Hash, Hasher};
 
 /// Handle of an expression node in a [`Graph`] (a `Copy` index).
@@ -109,6 +109,7 @@ impl Func {
     }
 
     /// Reference semantics (the emitted `f64` code calls the same methods).
+    #[inline]
     pub fn apply(self, x: f64) -> f64 {
         match self {
             Func::Sqrt => x.sqrt(),
@@ -148,6 +149,7 @@ pub enum Op2 {
 
 impl Op2 {
     /// Reference semantics.
+    #[inline]
     pub fn apply(self, a: f64, b: f64) -> f64 {
         match self {
             Op2::Add => a + b,
@@ -236,11 +238,11 @@ pub(crate) struct SymInfo {
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
-    index: HashMap<Node, ExprId>,
+    index: FastMap<Node, ExprId>,
     pub(crate) syms: Vec<SymInfo>,
-    sym_index: HashMap<String, Sym>,
+    sym_index: FastMap<String, Sym>,
     /// `(node, wrt) -> derivative`; valid forever because nodes never change.
-    pub(crate) diff_memo: HashMap<(ExprId, Sym), ExprId>,
+    pub(crate) diff_memo: FastMap<(ExprId, Sym), ExprId>,
 }
 
 impl Graph {
@@ -393,7 +395,8 @@ impl Graph {
     /// Size the expressions would have as trees, without any sharing (saturating).
     pub fn tree_size(&self, roots: &[ExprId]) -> u64 {
         let order = self.reachable(roots);
-        let mut size: HashMap<ExprId, u64> = HashMap::with_capacity(order.len());
+        let mut size: FastMap<ExprId, u64> =
+            FastMap::with_capacity_and_hasher(order.len(), Default::default());
         for &e in &order {
             let s = self
                 .node(e)

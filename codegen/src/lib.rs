@@ -52,6 +52,7 @@ pub mod cse;
 pub mod diff;
 pub mod emit;
 pub mod eval;
+pub mod fast_hash;
 pub mod ir;
 pub mod latex_listing;
 pub mod listing;
@@ -66,5 +67,6 @@ pub mod vector;
 
 pub use count::OpCount;
 pub use cse::Program;
+pub use fast_hash::{FastMap, FastSet};
 pub use ir::{ExprId, Func, Graph, Node, Op2, Sym, SymKind};
 pub use vector::Vec3;

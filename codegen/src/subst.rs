@@ -1,6 +1,6 @@
 //! Substitution of symbols by expressions, and dependency queries.
 
-use std::collections::HashMap;
+use crate::fast_hash::FastMap;
 
 use crate::ir::{ExprId, Graph, Node, Sym};
 
@@ -14,8 +14,8 @@ impl Graph {
 
     /// [`Graph::substitute`] for several roots sharing one rebuild.
     pub fn substitute_all(&mut self, roots: &[ExprId], map: &[(Sym, ExprId)]) -> Vec<ExprId> {
-        let by_sym: HashMap<Sym, ExprId> = map.iter().copied().collect();
-        let mut new: HashMap<ExprId, ExprId> = HashMap::new();
+        let by_sym: FastMap<Sym, ExprId> = map.iter().copied().collect();
+        let mut new: FastMap<ExprId, ExprId> = FastMap::default();
         for n in self.reachable(roots) {
             let node = self.node(n);
             // Rebuilding a node made by the constructors from unchanged operands

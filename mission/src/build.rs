@@ -245,7 +245,7 @@ impl<'m> Builder<'m> {
             }
         }
         PointFn {
-            tape: s.tape(&roots),
+            tape: s.tape(&roots).fixing(&self.settings.values()),
             layout,
             grad_slots: slots,
             settings: self.settings.values(),
@@ -604,7 +604,7 @@ impl<'m> Builder<'m> {
         }
         Some(JunctionPlan::Expr(Box::new(ExprJunction {
             map: PointFn {
-                tape: s.tape(&roots),
+                tape: s.tape(&roots).fixing(&self.settings.values()),
                 layout,
                 grad_slots: slots,
                 settings: self.settings.values(),
@@ -679,7 +679,8 @@ impl<'m> Builder<'m> {
             }
         }
         let plan = InitialPlan {
-            tape: s.tape(&roots),
+            tape: s.tape(&roots).fixing(&self.settings.values()),
+            values: s.tape(&y0).fixing(&self.settings.values()),
             settings: self.settings.values(),
             dim: model.dim(),
         };
@@ -1060,7 +1061,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
         if q > 0 {
             multipliers = Some(MultiplierStart {
                 f: PointFn {
-                    tape: s.tape(&ls_roots),
+                    tape: s.tape(&ls_roots).fixing(&b.settings.values()),
                     layout,
                     grad_slots: Vec::new(),
                     settings: b.settings.values(),
@@ -1146,7 +1147,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 }
             }
             per_arc.push(PointFn {
-                tape: st.tape(&outs),
+                tape: st.tape(&outs).fixing(&b.settings.values()),
                 layout: lt,
                 grad_slots: Vec::new(),
                 settings: b.settings.values(),

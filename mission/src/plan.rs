@@ -92,6 +92,8 @@ pub struct ObjectivePlan {
 /// The initial state `y0(z)`: outputs `y0` then `dy0/dz` row-major.
 pub struct InitialPlan {
     pub tape: Tape,
+    /// `y0` alone, for shots without partials (line-search trials).
+    pub values: Tape,
     pub settings: Vec<f64>,
     pub dim: usize,
 }
@@ -143,8 +145,13 @@ impl Plan {
                 let mut inp = init.settings.clone();
                 inp.extend_from_slice(&z[..k.min(z.len())]);
                 inp.resize(init.settings.len() + k, 0.0);
-                let mut out = vec![0.0; init.tape.len_outputs()];
-                init.tape.eval(&inp, &mut out);
+                let tape = if d.is_some() {
+                    &init.tape
+                } else {
+                    &init.values
+                };
+                let mut out = vec![0.0; tape.len_outputs()];
+                tape.eval(&inp, &mut out);
                 y.copy_from_slice(&out[..init.dim]);
                 if let Some(d) = d {
                     // `d` has the problem's sensitivity columns (the leading

@@ -81,11 +81,10 @@ impl Layout {
 /// `p` at `t`, without allocating (the runtime calls it before every
 /// right-hand-side evaluation).
 pub struct InputFn {
-    /// Outputs: the input scalars, in the order of `slots`.
+    /// Outputs: the input scalars, in the order of `slots`; the settings are
+    /// folded in, so the tape reads `[t]` alone.
     pub tape: Tape,
     pub slots: Vec<usize>,
-    /// `[settings..., t]` and the outputs.
-    buffers: Mutex<(Vec<f64>, Vec<f64>)>,
 }
 
 impl std::fmt::Debug for InputFn {
@@ -96,28 +95,29 @@ impl std::fmt::Debug for InputFn {
     }
 }
 
+/// Inputs per arc that are written without allocating (more go through a
+/// buffer on the heap).
+const FEW: usize = 8;
+
 impl InputFn {
+    /// `tape` reads `[settings..., t]`.
     pub fn new(tape: Tape, slots: Vec<usize>, settings: &[f64]) -> Self {
-        let mut inp = settings.to_vec();
-        inp.push(0.0);
-        let out = vec![0.0; slots.len()];
         InputFn {
-            tape,
+            tape: tape.binding(settings),
             slots,
-            buffers: Mutex::new((inp, out)),
         }
     }
 
     pub fn write(&self, t: f64, p: &mut [f64]) {
-        let mut guard = match self.buffers.lock() {
-            Ok(g) => g,
-            Err(e) => e.into_inner(),
+        let mut few = [0.0; FEW];
+        let mut many = Vec::new();
+        let out = if self.slots.len() <= FEW {
+            &mut few[..self.slots.len()]
+        } else {
+            many.resize(self.slots.len(), 0.0);
+            &mut many[..]
         };
-        let (inp, out) = &mut *guard;
-        if let Some(last) = inp.last_mut() {
-            *last = t;
-        }
-        self.tape.eval(inp, out);
+        self.tape.eval(&[t], out);
         for (&slot, &v) in self.slots.iter().zip(out.iter()) {
             p[slot] = v;
         }
@@ -229,10 +229,14 @@ impl PointFn {
 
     /// Value and partials (added into `d`, which the caller zeroed).
     pub fn eval(&self, t: f64, y: &[f64], z: &[f64], d: Option<&mut ConditionPartials<'_>>) -> f64 {
-        let mut inp = vec![0.0; self.layout.len()];
-        self.fill(t, y, z, None, &[], &mut inp);
-        let mut out = vec![0.0; self.tape.len_outputs()];
-        self.tape.eval(&inp, &mut out);
+        // Conditions and event partials are evaluated at every shot; their
+        // input and output vectors fit on the stack for the missions here.
+        let (mut inp_s, mut out_s) = ([0.0; STACK], [0.0; STACK]);
+        let (mut inp_h, mut out_h) = (Vec::new(), Vec::new());
+        let inp = buffer(&mut inp_s, &mut inp_h, self.layout.len());
+        let out = buffer(&mut out_s, &mut out_h, self.tape.len_outputs());
+        self.fill(t, y, z, None, &[], inp);
+        self.tape.eval(inp, out);
         if let Some(d) = d {
             for (i, &slot) in self.grad_slots.iter().enumerate() {
                 let g = out[i + 1];
@@ -252,6 +256,19 @@ impl PointFn {
             }
         }
         out[0]
+    }
+}
+
+/// Vectors of at most this many values are kept on the stack by [`buffer`].
+const STACK: usize = 256;
+
+/// `len` zeros: a prefix of `stack` when it is long enough, else `heap`.
+fn buffer<'a>(stack: &'a mut [f64; STACK], heap: &'a mut Vec<f64>, len: usize) -> &'a mut [f64] {
+    if len <= STACK {
+        &mut stack[..len]
+    } else {
+        heap.resize(len, 0.0);
+        &mut heap[..]
     }
 }
 

@@ -9,12 +9,13 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
+use std::rc::Rc;
 
 use costate_codegen::model::lower::Value;
 use costate_codegen::model::namespace::{lower_expr, Namespace};
 use costate_codegen::model::parse::{line_column, parse_expr_str};
 use costate_codegen::model::spec::{BinOp, Expr, Shape};
-use costate_codegen::{ExprId, Graph, Sym, SymKind, Vec3};
+use costate_codegen::{ExprId, FastMap, Graph, Sym, SymKind, Vec3};
 use costate_runtime::Model;
 
 use crate::error::line_of;
@@ -34,7 +35,7 @@ pub struct Source {
     /// Every expression text parsed so far, by its text: a plan is built for
     /// every solve and continuation step from the same texts, and parsing
     /// them again was a large part of a plan build.
-    parsed: RefCell<HashMap<String, Expr>>,
+    parsed: RefCell<HashMap<String, Rc<Expr>>>,
 }
 
 /// `e` with every name that `defines` lists replaced by its expression.
@@ -125,17 +126,20 @@ impl Source {
     /// Parses an expression; `a = b` is read as `a - (b)`. Names that
     /// [`Source::define`] defined are replaced by their expressions.
     pub fn parse(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
-        self.parse_raw(t, item).map(|e| expand(e, &self.defines))
+        self.parse_shared(t, item).map(|e| (*e).clone())
     }
 
-    fn parse_raw(&self, t: &Text, item: &str) -> Result<Expr, MissionError> {
+    /// [`Source::parse`], shared with the cache: the definitions are expanded
+    /// when a text is first parsed (they are fixed once the file is read), so
+    /// a plan build neither parses nor expands nor copies a text it has seen.
+    pub fn parse_shared(&self, t: &Text, item: &str) -> Result<Rc<Expr>, MissionError> {
         if let Some(e) = self.parsed.borrow().get(t.get_ref()) {
-            return Ok(e.clone());
+            return Ok(Rc::clone(e));
         }
-        let e = self.parse_text(t, item)?;
+        let e = Rc::new(expand(self.parse_text(t, item)?, &self.defines));
         self.parsed
             .borrow_mut()
-            .insert(t.get_ref().clone(), e.clone());
+            .insert(t.get_ref().clone(), Rc::clone(&e));
         Ok(e)
     }
 
@@ -193,7 +197,7 @@ pub struct Scope {
     pub g: Graph,
     ns: Namespace,
     env: HashMap<String, Value>,
-    slot: HashMap<Sym, usize>,
+    slot: FastMap<Sym, usize>,
     pub n_inputs: usize,
     /// Names that exist but may not be used here, with the reason.
     forbidden: HashMap<String, String>,
@@ -207,7 +211,7 @@ impl Scope {
             g: Graph::new(),
             ns: Namespace::new(owner),
             env: HashMap::new(),
-            slot: HashMap::new(),
+            slot: FastMap::default(),
             n_inputs: 0,
             forbidden: HashMap::new(),
             n_grads: 0,
@@ -312,11 +316,14 @@ impl Scope {
     /// to the variable `x` of this scope (a scalar, or a 3-vector whose gradient
     /// is a 3-vector), formed exactly in the graph.
     pub fn expr(&mut self, src: &Source, t: &Text, item: &str) -> Result<Value, MissionError> {
-        let e = src.parse(t, item)?;
+        let e = src.parse_shared(t, item)?;
         if let Some((name, why)) = first_forbidden(&e, &self.forbidden) {
             return Err(src.error(t, item, format!("`{name}` cannot be used here: {why}")));
         }
-        let e = self.lower_grads(e, src, t, item)?;
+        if !has_grad(&e) {
+            return self.lower_checked(&e, src, t, item);
+        }
+        let e = self.lower_grads((*e).clone(), src, t, item)?;
         self.lower_checked(&e, src, t, item)
     }
 
@@ -477,6 +484,18 @@ impl Scope {
     /// The value of a name declared in this scope.
     pub fn value(&self, name: &str) -> Option<Value> {
         self.env.get(name).copied()
+    }
+}
+
+/// Whether `e` calls `grad` anywhere.
+fn has_grad(e: &Expr) -> bool {
+    match e {
+        Expr::Call { func, args, .. } => func.text == "grad" || args.iter().any(has_grad),
+        Expr::Neg { arg, .. } => has_grad(arg),
+        Expr::Binary { lhs, rhs, .. } => has_grad(lhs) || has_grad(rhs),
+        Expr::Index { base, .. } => has_grad(base),
+        Expr::Vector { items, .. } => items.iter().any(has_grad),
+        Expr::Number { .. } | Expr::Name(_) => false,
     }
 }
 
