@@ -238,3 +238,94 @@ fn bad_setup_is_an_error_not_a_panic() {
     assert!(matches!(rep.outcome, Err(NewtonError::BadSetup(_))));
     assert_eq!(s.evaluations, 0);
 }
+
+/// Counts evaluations with and without the Jacobian, and records the points.
+fn counting(
+    f: fn(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String>,
+    log: &std::cell::RefCell<(usize, usize, Vec<f64>)>,
+) -> impl FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String> + '_ {
+    move |x, r, j| {
+        let mut l = log.borrow_mut();
+        if j.is_some() {
+            l.0 += 1;
+        } else {
+            l.1 += 1;
+        }
+        l.2.push(x[0]);
+        f(x, r, j)
+    }
+}
+
+/// R = (x0^2 - 2, x1 - x0): full Newton steps from (1.5, 1) converge.
+fn sqrt2(x: &[f64], r: &mut [f64], j: Option<&mut [f64]>) -> Result<(), String> {
+    r[0] = x[0] * x[0] - 2.0;
+    r[1] = x[1] - x[0];
+    if let Some(j) = j {
+        j.copy_from_slice(&[2.0 * x[0], 0.0, -1.0, 1.0]);
+    }
+    Ok(())
+}
+
+/// R = atan(x): Newton's full steps diverge from |x| > 1.39, so the line
+/// search must damp the first steps, and the later ones are full.
+fn atan(x: &[f64], r: &mut [f64], j: Option<&mut [f64]>) -> Result<(), String> {
+    r[0] = x[0].atan();
+    if let Some(j) = j {
+        j[0] = 1.0 / (1.0 + x[0] * x[0]);
+    }
+    Ok(())
+}
+
+#[test]
+fn after_a_full_step_the_next_trial_point_is_shot_once_with_its_jacobian() {
+    // Full steps from the start: every trial after the first full step is
+    // evaluated with its Jacobian, so only the first trial goes without one
+    // and only its point is shot twice.
+    let log = std::cell::RefCell::new((0, 0, Vec::new()));
+    let mut s = Algebraic::new(2, counting(sqrt2, &log));
+    let rep = solve(&mut s, &[1.5, 1.0], &Options::default());
+    assert!(rep.converged(), "{rep}");
+    let (with_j, without_j, _) = log.borrow().clone();
+    let steps = rep.steps();
+    assert!(rep
+        .iterations
+        .iter()
+        .all(|i| i.step_norm == 0.0 || i.damping == 1.0));
+    assert_eq!(
+        with_j + without_j,
+        steps + 2,
+        "one evaluation per point but one"
+    );
+    assert_eq!(without_j, 1, "only the first trial is residual-only");
+}
+
+#[test]
+fn a_rejected_trial_with_its_jacobian_falls_back_to_the_line_search() {
+    // From x = 1.5 the first full step overshoots (rejected, damped); once
+    // full steps are accepted their trials carry the Jacobian. The root and
+    // the damped history are those of the plain line search.
+    let log = std::cell::RefCell::new((0, 0, Vec::new()));
+    let mut s = Algebraic::new(1, counting(atan, &log));
+    let rep = solve(&mut s, &[1.5], &Options::default());
+    assert!(rep.converged(), "{rep}");
+    assert!(rep.x[0].abs() < 1e-10);
+    assert!(rep.iterations[0].damping < 1.0, "{rep}");
+    let full = rep.iterations.iter().filter(|i| i.damping == 1.0).count();
+    assert!(full >= 2, "{rep}");
+    let (with_j, _, points) = log.borrow().clone();
+    // Every accepted point gets one Jacobian (no speculative one is wasted
+    // here); a point evaluated twice in a row was a residual-only trial
+    // first, which happens only where the step before was damped.
+    assert_eq!(with_j, rep.steps() + 1, "{rep}");
+    let reshot = points.windows(2).filter(|w| w[0] == w[1]).count();
+    let after_damped = rep
+        .iterations
+        .windows(2)
+        .filter(|w| w[0].damping < 1.0 && w[1].step_norm > 0.0)
+        .count();
+    assert!(
+        reshot >= 1 && reshot <= after_damped + 1,
+        "{reshot} re-shot, {rep}"
+    );
+    assert!(reshot < rep.steps(), "{reshot} of {} steps", rep.steps());
+}

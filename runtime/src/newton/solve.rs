@@ -65,12 +65,27 @@ pub fn solve<S: System>(system: &mut S, x0: &[f64], options: &Options) -> Report
     let mut trial = vec![0.0; n];
     let mut r_trial = vec![0.0; n];
 
+    let mut jac_trial = vec![0.0; n * n];
+    // Whether `r` and `jac` already hold the values at `x`: the accepted
+    // trial was evaluated with its Jacobian (see `speculate` below).
+    let mut have_point = false;
+    // The last step was a full one: the next full step will likely be
+    // accepted too, so its trial point is evaluated with the Jacobian at
+    // once and the next iteration need not shoot it again (in the linear
+    // tail of a degenerate root every step is full, and this saves a
+    // residual-only shot per iteration; the residuals are the same either
+    // way, so the path does not change).
+    let mut speculate = false;
+
     let mut iteration = 0;
     loop {
-        if let Err(source) = system.evaluate(&x, &mut r, Some(&mut jac)) {
-            report.outcome = Err(NewtonError::Evaluation { iteration, source });
-            return report;
+        if !have_point {
+            if let Err(source) = system.evaluate(&x, &mut r, Some(&mut jac)) {
+                report.outcome = Err(NewtonError::Evaluation { iteration, source });
+                return report;
+            }
         }
+        have_point = false;
         if let Some(i) = r.iter().position(|v| !v.is_finite()) {
             report.outcome = Err(NewtonError::NonFinite {
                 iteration,
@@ -135,14 +150,19 @@ pub fn solve<S: System>(system: &mut S, x0: &[f64], options: &Options) -> Report
             1.0
         };
         let mut last_error = None;
+        let mut first = true;
         let accepted = loop {
             for j in 0..n {
                 trial[j] = x[j] + alpha * dz[j] * xs[j];
             }
-            match system.evaluate(&trial, &mut r_trial, None) {
+            let with_jacobian = first && speculate && alpha == 1.0;
+            first = false;
+            let jt = with_jacobian.then_some(&mut jac_trial[..]);
+            match system.evaluate(&trial, &mut r_trial, jt) {
                 Ok(()) => {
                     let t = scaled_norm(&r_trial, &rs);
                     if t.is_finite() && t <= (1.0 - options.armijo * alpha) * norm {
+                        have_point = with_jacobian;
                         break true;
                     }
                 }
@@ -174,6 +194,11 @@ pub fn solve<S: System>(system: &mut S, x0: &[f64], options: &Options) -> Report
             damping: alpha,
         });
         x.copy_from_slice(&trial);
+        if have_point {
+            r.copy_from_slice(&r_trial);
+            std::mem::swap(&mut jac, &mut jac_trial);
+        }
+        speculate = alpha == 1.0;
         iteration += 1;
     }
 }
