@@ -22,7 +22,7 @@
 //! Modules, one idea each: [`ir`] (the hash-consed arena), [`ops`] and
 //! [`vector`] (constructors), [`simplify`] (the rewrite rules and their domain
 //! argument), [`diff`], [`subst`], [`eval`], [`cse`] ([`Program`]), [`emit`],
-//! [`pretty`] (source layout of emitted tokens), [`print`](mod@print),
+//! [`pretty`] (source layout of emitted tokens), [`recip`] (fewer divisions in a program), [`print`](mod@print),
 //! [`listing`] (the audit's listing over one set of named temporaries), [`count`].
 //!
 //! # Notes for users of the phase-1 contract (`notes/codegen_api.md`)
@@ -59,6 +59,7 @@ pub mod model;
 pub mod ops;
 pub mod pretty;
 pub mod print;
+pub mod recip;
 mod render;
 pub mod simplify;
 pub mod subst;

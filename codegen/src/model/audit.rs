@@ -158,14 +158,13 @@ pub fn audit(m: &Checked, d: &Derived) -> Audit {
         declared.push_str(&format!("  function {} = {}\n", f.name.text, f.value));
     }
 
-    let (rhs_ops, jacobian_ops, both_ops) = (
-        rhs_prog.op_count(),
-        jac_prog.op_count(),
-        both_prog.op_count(),
-    );
+    // Counted as emitted: with the shared reciprocals of `crate::recip`.
+    let emitted = |p: &Program| p.with_fewer_divisions().op_count();
+    let (rhs_ops, jacobian_ops, both_ops) =
+        (emitted(&rhs_prog), emitted(&jac_prog), emitted(&both_prog));
     let ops = format!(
         "Operation counts:\n  rhs: {rhs_ops}\n  jacobian: {jacobian_ops}\n  rhs and jacobian together: {both_ops}\n  param jacobian: {}\n",
-        pjac_prog.op_count()
+        emitted(&pjac_prog)
     );
 
     let mut named = std::collections::HashMap::new();

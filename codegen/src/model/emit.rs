@@ -94,6 +94,12 @@ fn body(
         .collect();
     let outs: Vec<ExprId> = kept.iter().map(|&i| outputs[i]).collect();
     let prog = Program::new(g, &outs);
+    // The f64 code is what the integrators run; the dual bodies serve the
+    // checks and keep the plain quotients.
+    let prog = match num {
+        Num::F64 => prog.with_fewer_divisions(),
+        Num::Dual => prog,
+    };
     let used = prog.symbols();
     let uses_t = used.contains(&reads.t);
     let mut tokens = TokenStream::new();

@@ -37,7 +37,7 @@ pub fn emit(d: &Derived) -> TokenStream {
     }
     let nnz = entries.len();
     let outputs: Vec<ExprId> = d.rhs.iter().chain(&entries).copied().collect();
-    let prog = Program::new(g, &outputs);
+    let prog = Program::new(g, &outputs).with_fewer_divisions();
     let used = prog.symbols();
     let read = |s: Sym| -> TokenStream {
         if let Some(i) = l.y.iter().position(|&x| x == s) {
@@ -154,7 +154,7 @@ fn emit_x4(
             }
         };
     }
-    let prog = Program::new(g, outputs);
+    let prog = Program::new(g, outputs).with_fewer_divisions();
     let read = |s: Sym| -> TokenStream {
         if let Some(i) = l.y.iter().position(|&x| x == s) {
             let i = lit(i);
@@ -232,7 +232,7 @@ fn emit_rhs_x4(d: &Derived, dim: usize, np: usize) -> TokenStream {
             }
         };
     }
-    let prog = Program::new(g, &d.rhs);
+    let prog = Program::new(g, &d.rhs).with_fewer_divisions();
     let used = prog.symbols();
     let read = |s: Sym| -> TokenStream {
         if let Some(i) = l.y.iter().position(|&x| x == s) {

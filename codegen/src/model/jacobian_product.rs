@@ -97,7 +97,7 @@ pub fn emit(d: &Derived) -> TokenStream {
 
     // Right-hand side and the nonzero entries, as one program (shared CSE).
     let outputs: Vec<ExprId> = d.rhs.iter().chain(&locals).copied().collect();
-    let prog = Program::new(g, &outputs);
+    let prog = Program::new(g, &outputs).with_fewer_divisions();
     let used = prog.symbols();
     let mut reads: HashMap<Sym, TokenStream> = HashMap::new();
     for (i, s) in l.y.iter().enumerate() {
