@@ -20,11 +20,17 @@
 //! division there). When the result would not have fewer divisions, the
 //! program is returned unchanged.
 //!
+//! Products in the rewritten program are re-associated so that the factor
+//! ready last (by rough latencies) is multiplied last: `x * (1/d) * y` is
+//! `(x * y) * (1/d)`, which waits for `d` no longer than `x / d * y` did. A
+//! product that is computed anyway is split only when that saves most of a
+//! division's latency, since splitting it costs a multiplication.
+//!
 //! Values change in rounding only (a few ulps for high powers), and
 //! `1/sqrt(x)^2` is used for `1/x` only where `x` is provably not negative,
 //! so no finite value becomes NaN.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::cse::Program;
 use crate::ir::{ExprId, Func, Graph, Node, Op2};
@@ -32,6 +38,14 @@ use crate::ir::{ExprId, Func, Graph, Node, Op2};
 /// Largest power (in half units) built from a reciprocal by multiplications;
 /// beyond it the quotient keeps its division.
 const MAX_HALVES: i64 = 64;
+
+/// Rough latencies (cycles) for ordering products: `+ - *`, `/`, `sqrt`, other calls.
+const MUL: u32 = 4;
+const DIV: u32 = 14;
+const SQRT: u32 = 18;
+const CALL: u32 = 40;
+/// Latency a re-association must save to be worth an extra multiplication.
+const SHARED_GAIN: u32 = 12;
 
 /// A quotient of the program read as `num * coef / prod(base^(halves/2))`.
 struct Quotient {
@@ -171,15 +185,82 @@ struct Builder<'p> {
     map: Vec<ExprId>,
     /// Per base: whether its unit is `1 / sqrt(base)`, and its powers built so far.
     powers: HashMap<usize, (bool, HashMap<i64, ExprId>)>,
+    /// Per node of `g`: when its value is ready, in rough cycles of latency.
+    ready: Vec<u32>,
+    /// Nodes the program computes anyway: its temporaries, the powers of
+    /// reciprocals and the reciprocal of each denominator.
+    shared: HashSet<ExprId>,
 }
 
 impl Builder<'_> {
     fn raw(&mut self, n: Node) -> ExprId {
-        self.g.raw(n)
+        let e = self.g.raw(n);
+        if e.index() == self.ready.len() {
+            let t = |c: ExprId| self.ready[c.index()];
+            let r = match n {
+                Node::Const(_) | Node::Sym(_) => 0,
+                Node::Neg(a) => t(a) + 1,
+                Node::Powi(a, k) => {
+                    t(a) + MUL * (32 - k.unsigned_abs().leading_zeros())
+                        + if k < 0 { DIV } else { 0 }
+                }
+                Node::Call(Func::Sqrt, a) => t(a) + SQRT,
+                Node::Call(_, a) => t(a) + CALL,
+                Node::Bin(op, a, b) => {
+                    t(a).max(t(b))
+                        + match op {
+                            Op2::Add | Op2::Sub | Op2::Mul => MUL,
+                            Op2::Div => DIV,
+                            _ => CALL,
+                        }
+                }
+            };
+            self.ready.push(r);
+        }
+        e
     }
 
+    /// `a * b`, re-associated so that the operand ready last is multiplied
+    /// last: `(p * late) * q` becomes `(p * q) * late`. A reciprocal comes
+    /// from a division, often after a square root; without this, `x / d * y`
+    /// written `x * (1/d) * y` would wait one multiplication longer for `d`
+    /// than the quotient did.
     fn mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
-        self.raw(Node::Bin(Op2::Mul, a, b))
+        let t = |e: ExprId, s: &Self| s.ready[e.index()];
+        let (x, y) = if t(a, self) >= t(b, self) {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        // Splitting a product that is computed anyway (a temporary, a power
+        // of a reciprocal) adds a multiplication: worth it only when that
+        // saves a good part of a division's latency.
+        let margin = if self.shared.contains(&x) {
+            SHARED_GAIN
+        } else {
+            1
+        };
+        if let Node::Bin(Op2::Mul, p, q) = self.g.node(x) {
+            let (early, late) = if t(p, self) <= t(q, self) {
+                (p, q)
+            } else {
+                (q, p)
+            };
+            if t(early, self).max(t(y, self)) + margin <= t(late, self) {
+                let first = self.mul(early, y);
+                return self.ordered_mul(first, late);
+            }
+        }
+        self.ordered_mul(x, y)
+    }
+
+    /// `a * b` with a constant operand first (as the simplifier writes it).
+    fn ordered_mul(&mut self, a: ExprId, b: ExprId) -> ExprId {
+        if matches!(self.g.node(b), Node::Const(_)) {
+            self.raw(Node::Bin(Op2::Mul, b, a))
+        } else {
+            self.raw(Node::Bin(Op2::Mul, a, b))
+        }
     }
 
     /// `base^(-k)` in units of the base's reciprocal, by binary splitting (so
@@ -196,7 +277,7 @@ impl Builder<'_> {
             } else {
                 self.map[base]
             };
-            let one = self.g.constant(1.0);
+            let one = self.raw(Node::Const(1.0));
             self.raw(Node::Bin(Op2::Div, one, den))
         } else {
             let a = self.power(base, k / 2);
@@ -208,6 +289,7 @@ impl Builder<'_> {
             .expect("known base")
             .1
             .insert(k, e);
+        self.shared.insert(e);
         e
     }
 
@@ -223,6 +305,7 @@ impl Builder<'_> {
             });
         }
         let mut acc = acc.expect("a quotient has a base");
+        self.shared.insert(acc);
         let num = q.num.map(|n| (n, self.p.nodes[n.index()]));
         let coef = match num {
             // A constant numerator folds into the coefficient.
@@ -232,7 +315,7 @@ impl Builder<'_> {
         if coef == -1.0 {
             acc = self.raw(Node::Neg(acc));
         } else if coef != 1.0 {
-            let c = self.g.constant(coef);
+            let c = self.raw(Node::Const(coef));
             acc = self.mul(c, acc);
         }
         match num {
@@ -266,11 +349,14 @@ impl Program {
         for (name, kind) in &self.syms {
             g.symbol(name, *kind);
         }
+        let ready = vec![0; g.len()];
         let mut b = Builder {
             p: self,
             g,
             map: Vec::with_capacity(self.nodes.len()),
             powers,
+            ready,
+            shared: HashSet::new(),
         };
         let by_node: HashMap<usize, &Quotient> = qs
             .iter()
@@ -290,9 +376,15 @@ impl Program {
                         Node::Bin(op, x, y) => Node::Bin(op, m(x), m(y)),
                         leaf => leaf,
                     };
-                    b.raw(node)
+                    match node {
+                        Node::Bin(Op2::Mul, x, y) => b.mul(x, y),
+                        _ => b.raw(node),
+                    }
                 }
             };
+            if self.temp[i].is_some() {
+                b.shared.insert(e);
+            }
             b.map.push(e);
         }
         let outputs: Vec<ExprId> = self.outputs.iter().map(|o| b.map[o.index()]).collect();
