@@ -434,7 +434,7 @@ mod tests {
         let before = Program::new(&g, &outs);
         let after = before.with_fewer_divisions();
         let (b, a) = (before.op_count(), after.op_count());
-        assert!(b.div >= 12, "{b}");
+        assert_eq!(b.div, 17, "{b}");
         // 1/sqrt(r.r), 1/sqrt(lam.lam), 1/m
         assert_eq!(a.div, 3, "{a}");
         assert_eq!(a.calls, b.calls, "no square root added");
@@ -450,7 +450,7 @@ mod tests {
                 }
             };
             for (x, y) in before.eval(&env).into_iter().zip(after.eval(&env)) {
-                assert!(rel(x, y) <= 1e-15 * 8.0, "{x} vs {y}");
+                assert!(rel(x, y) <= 2e-15, "{x} vs {y}");
             }
         }
     }
