@@ -68,7 +68,8 @@ pub struct Dop853 {
     comp: Vec<f64>,
     /// The same for `y_new` (becomes `comp` when the step is accepted).
     comp_new: Vec<f64>,
-    /// Scratch of the error norm: the 5th- and 3rd-order estimators.
+    /// Scratch of the error norm: the squares of the scaled 5th- and
+    /// 3rd-order estimators.
     err5: Vec<f64>,
     err3: Vec<f64>,
     /// `sum b_j k_j` of the last trial step (the 3rd-order estimator is
@@ -86,23 +87,160 @@ pub struct Dop853 {
 
 /// `out = y + h * sum_j a_j k_j`, summing the increments before adding `y`
 /// (smaller rounding error than accumulating onto `y`).
-#[inline]
+///
+/// Each component's sum is formed in a register over the row, in the row's
+/// order (`s = a_0 k_0; s += a_1 k_1; ...`), so the result is the one of a
+/// pass over `out` per coefficient, bit for bit, for a single pass over
+/// memory. The row length is a compile-time constant ([`fused`]) so that the
+/// loop over the row is unrolled and the loop over components vectorized.
+#[inline(always)]
 fn combine(out: &mut [f64], y: &[f64], h: f64, row: &[(usize, f64)], k: &[f64], n: usize) {
-    let out = &mut out[..n];
-    let Some((&(j0, a0), rest)) = row.split_first() else {
-        out.copy_from_slice(&y[..n]);
-        return;
-    };
-    for (o, kj) in out.iter_mut().zip(&k[j0 * n..(j0 + 1) * n]) {
-        *o = a0 * kj;
+    macro_rules! by_len {
+        ($($m:literal)*) => {
+            match row.len() {
+                0 => out[..n].copy_from_slice(&y[..n]),
+                $($m => fused::<$m>(
+                    &mut out[..n],
+                    &y[..n],
+                    h,
+                    weights(row),
+                    blocks(k, columns(row), n, 0, n),
+                ),)*
+                _ => fused_any(&mut out[..n], &y[..n], h, row, k, n),
+            }
+        };
     }
-    for &(j, a) in rest {
-        for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
-            *o += a * kj;
+    by_len!(1 2 3 4 5 6 7 8 9);
+}
+
+/// [`combine`] for a row of `M` coefficients `a` with stage blocks `ks`
+/// (each as long as `out`).
+#[inline(always)]
+fn fused<const M: usize>(out: &mut [f64], y: &[f64], h: f64, a: [f64; M], ks: [&[f64]; M]) {
+    let n = out.len();
+    let y = &y[..n];
+    let ks = blocks_of(ks, n);
+    for i in 0..n {
+        let mut s = a[0] * ks[0][i];
+        for j in 1..M {
+            s += a[j] * ks[j][i];
         }
+        out[i] = y[i] + h * s;
     }
-    for (o, yi) in out.iter_mut().zip(y) {
-        *o = yi + h * *o;
+}
+
+/// [`combine`] for a row longer than the lengths it dispatches on (none in
+/// the DOP853 tableau): the same operations, the row read at run time.
+fn fused_any(out: &mut [f64], y: &[f64], h: f64, row: &[(usize, f64)], k: &[f64], n: usize) {
+    for (i, (o, yi)) in out.iter_mut().zip(y).enumerate() {
+        let (j0, a0) = row[0];
+        let mut s = a0 * k[j0 * n + i];
+        for &(j, a) in &row[1..] {
+            s += a * k[j * n + i];
+        }
+        *o = yi + h * s;
+    }
+}
+
+// The helpers below build their arrays with plain loops: `array::map` and
+// `array::from_fn` were left as calls (not inlined) in the step.
+
+/// Components `lo..lo + m` of the stage blocks `cols` of `k` (blocks of `n`).
+#[inline(always)]
+fn blocks<const M: usize>(
+    k: &[f64],
+    cols: [usize; M],
+    n: usize,
+    lo: usize,
+    m: usize,
+) -> [&[f64]; M] {
+    let mut out: [&[f64]; M] = [&[]; M];
+    for j in 0..M {
+        out[j] = &k[cols[j] * n + lo..][..m];
+    }
+    out
+}
+
+/// The first `m` entries of each slice (so that the compiler sees their
+/// lengths).
+#[inline(always)]
+fn blocks_of<const M: usize>(ks: [&[f64]; M], m: usize) -> [&[f64]; M] {
+    let mut out: [&[f64]; M] = [&[]; M];
+    for j in 0..M {
+        out[j] = &ks[j][..m];
+    }
+    out
+}
+
+/// The coefficients of a sparse row of `M` entries as an array (`const`
+/// for the fixed weights, whose loops then have constant bounds).
+#[inline(always)]
+const fn weights<const M: usize>(row: &[(usize, f64)]) -> [f64; M] {
+    assert!(row.len() == M);
+    let mut w = [0.0; M];
+    let mut j = 0;
+    while j < M {
+        w[j] = row[j].1;
+        j += 1;
+    }
+    w
+}
+
+/// The stage indices of a sparse row of `M` entries as an array.
+#[inline(always)]
+const fn columns<const M: usize>(row: &[(usize, f64)]) -> [usize; M] {
+    assert!(row.len() == M);
+    let mut c = [0; M];
+    let mut j = 0;
+    while j < M {
+        c[j] = row[j].0;
+        j += 1;
+    }
+    c
+}
+
+const NB: usize = B.len();
+const B_W: [f64; NB] = weights(B);
+const B_J: [usize; NB] = columns(B);
+const NE5: usize = E5.len();
+const E5_W: [f64; NE5] = weights(E5);
+const E5_J: [usize; NE5] = columns(E5);
+const NBHH: usize = BHH.len();
+const BHH_W: [f64; NBHH] = weights(BHH);
+const BHH_J: [usize; NBHH] = columns(BHH);
+
+/// The squares of the scaled 5th- and 3rd-order estimators of the error
+/// norm into `q5`, `q3`, the scale of component `i` being `1 / (atol(i) +
+/// rtol(i) max(|y_i|, |y_new_i|))`. All slices are of one block.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn scaled_squares(
+    q5: &mut [f64],
+    q3: &mut [f64],
+    k5: [&[f64]; NE5],
+    k3: [&[f64]; NBHH],
+    bsum: &[f64],
+    y: &[f64],
+    y_new: &[f64],
+    rtol: impl Fn(usize) -> f64,
+    atol: impl Fn(usize) -> f64,
+) {
+    let m = q5.len();
+    let (q3, bsum, y, y_new) = (&mut q3[..m], &bsum[..m], &y[..m], &y_new[..m]);
+    let (k5, k3) = (blocks_of(k5, m), blocks_of(k3, m));
+    for i in 0..m {
+        let mut e5 = E5_W[0] * k5[0][i];
+        for j in 1..NE5 {
+            e5 += E5_W[j] * k5[j][i];
+        }
+        // E3 = B - BHH: the B sum of the trial step minus three stages.
+        let mut e3 = bsum[i];
+        for j in 0..NBHH {
+            e3 -= BHH_W[j] * k3[j][i];
+        }
+        let sk = 1.0 / (atol(i) + rtol(i) * y[i].abs().max(y_new[i].abs()));
+        q5[i] = (e5 * sk) * (e5 * sk);
+        q3[i] = (e3 * sk) * (e3 * sk);
     }
 }
 
@@ -516,29 +654,34 @@ impl Dop853 {
             combine(&mut self.y_tmp, y, h, A[s], done, n);
             sys.rhs(t + C[s] * h, &self.y_tmp, &mut rest[..n]);
         }
+        self.solution(h, y);
+    }
+
+    /// The 8th-order solution `y_new` of the stages in `k`.
+    #[inline(always)]
+    fn solution(&mut self, h: f64, y: &[f64]) {
+        let n = self.n;
         // y_new = y + h sum b_j k_j, compensated: the increment carries the
         // rounding error of the previous update, and this update's own
-        // rounding error is kept for the next.
-        let (&(j0, b0), rest) = B.split_first().expect("nonempty weights");
-        for (o, kj) in self.y_new.iter_mut().zip(&self.k[j0 * n..(j0 + 1) * n]) {
-            *o = b0 * kj;
-        }
-        for &(j, b) in rest {
-            for (o, kj) in self.y_new.iter_mut().zip(&self.k[j * n..(j + 1) * n]) {
-                *o += b * kj;
+        // rounding error is kept for the next. One pass, the sum in the
+        // order of `B` (as in `combine`).
+        let kb: [&[f64]; NB] = blocks(&self.k, B_J, n, 0, n);
+        let (y_new, comp_new, bsum) = (
+            &mut self.y_new[..n],
+            &mut self.comp_new[..n],
+            &mut self.bsum[..n],
+        );
+        let (y, comp) = (&y[..n], &self.comp[..n]);
+        for i in 0..n {
+            let mut s = B_W[0] * kb[0][i];
+            for j in 1..NB {
+                s += B_W[j] * kb[j][i];
             }
-        }
-        for (((o, c), (yi, ci)), bs) in self
-            .y_new
-            .iter_mut()
-            .zip(self.comp_new.iter_mut())
-            .zip(y.iter().zip(&self.comp))
-            .zip(self.bsum.iter_mut())
-        {
-            *bs = *o;
-            let inc = h * *o + ci;
-            *o = yi + inc;
-            *c = inc - (*o - yi);
+            bsum[i] = s;
+            let inc = h * s + comp[i];
+            let o = y[i] + inc;
+            y_new[i] = o;
+            comp_new[i] = inc - (o - y[i]);
         }
     }
 
@@ -554,8 +697,10 @@ impl Dop853 {
         }
     }
 
-    /// The norm over components `range`. The two estimators are formed a
-    /// stage block at a time (contiguous, vectorizable) into scratch.
+    /// The norm over components `range`. The two estimators and their
+    /// scaled squares are formed in one vectorizable pass into scratch; the
+    /// sums are then taken in component order (a separate pass, since a
+    /// vectorized sum would round differently).
     fn block_norm(&mut self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
         let controlled = range.len();
         if controlled == 0 {
@@ -563,46 +708,31 @@ impl Dop853 {
         }
         let n = self.n;
         let (lo, hi) = (range.start, range.end);
-        let (e5, e3) = (&mut self.err5[lo..hi], &mut self.err3[lo..hi]);
-        let (&(j0, c0), rest) = E5.split_first().expect("nonempty estimator");
-        for (o, kj) in e5.iter_mut().zip(&self.k[j0 * n + lo..j0 * n + hi]) {
-            *o = c0 * kj;
-        }
-        for &(j, c) in rest {
-            for (o, kj) in e5.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
-                *o += c * kj;
-            }
-        }
-        // E3 = B - BHH: the B sum of the trial step minus three stages.
-        e3.copy_from_slice(&self.bsum[lo..hi]);
-        for &(j, c) in BHH {
-            for (o, kj) in e3.iter_mut().zip(&self.k[j * n + lo..j * n + hi]) {
-                *o -= c * kj;
-            }
-        }
-        let (y, y_new) = (&y[lo..hi], &self.y_new[lo..hi]);
-        let (mut err5, mut err3) = (0.0, 0.0);
+        let k5: [&[f64]; NE5] = blocks(&self.k, E5_J, n, lo, hi - lo);
+        let k3: [&[f64]; NBHH] = blocks(&self.k, BHH_J, n, lo, hi - lo);
+        let (q5, q3) = (&mut self.err5[lo..hi], &mut self.err3[lo..hi]);
+        let (bsum, y, y_new) = (&self.bsum[lo..hi], &y[lo..hi], &self.y_new[lo..hi]);
         match (&self.options.rtol, &self.options.atol) {
-            (Tol::Scalar(rtol), Tol::Scalar(atol)) => {
-                for (((a, b), e5), e3) in y.iter().zip(y_new).zip(e5.iter()).zip(e3.iter()) {
-                    let sk = 1.0 / (atol + rtol * a.abs().max(b.abs()));
-                    err5 += (e5 * sk) * (e5 * sk);
-                    err3 += (e3 * sk) * (e3 * sk);
-                }
+            (Tol::Scalar(r), Tol::Scalar(a)) => {
+                scaled_squares(q5, q3, k5, k3, bsum, y, y_new, |_| *r, |_| *a)
             }
-            (rtol, atol) => {
-                for (i, (((a, b), e5), e3)) in y
-                    .iter()
-                    .zip(y_new)
-                    .zip(e5.iter())
-                    .zip(e3.iter())
-                    .enumerate()
-                {
-                    let sk = 1.0 / (atol.at(lo + i) + rtol.at(lo + i) * a.abs().max(b.abs()));
-                    err5 += (e5 * sk) * (e5 * sk);
-                    err3 += (e3 * sk) * (e3 * sk);
-                }
+            (Tol::Scalar(r), Tol::Vector(a)) => {
+                let a = &a[lo..hi];
+                scaled_squares(q5, q3, k5, k3, bsum, y, y_new, |_| *r, |i| a[i])
             }
+            (Tol::Vector(r), Tol::Scalar(a)) => {
+                let r = &r[lo..hi];
+                scaled_squares(q5, q3, k5, k3, bsum, y, y_new, |i| r[i], |_| *a)
+            }
+            (Tol::Vector(r), Tol::Vector(a)) => {
+                let (r, a) = (&r[lo..hi], &a[lo..hi]);
+                scaled_squares(q5, q3, k5, k3, bsum, y, y_new, |i| r[i], |i| a[i])
+            }
+        }
+        let (mut err5, mut err3) = (0.0, 0.0);
+        for (a, b) in q5.iter().zip(q3.iter()) {
+            err5 += a;
+            err3 += b;
         }
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {
@@ -780,5 +910,172 @@ impl Dop853 {
 impl Default for Dop853 {
     fn default() -> Self {
         Dop853::new(Options::default())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The multi-pass form the fused kernels replace: one pass over `out`
+    /// per coefficient, then `y + h * sum`.
+    fn combine_passes(out: &mut [f64], y: &[f64], h: f64, row: &[(usize, f64)], k: &[f64]) {
+        let n = out.len();
+        let (&(j0, a0), rest) = row.split_first().unwrap();
+        for (o, kj) in out.iter_mut().zip(&k[j0 * n..(j0 + 1) * n]) {
+            *o = a0 * kj;
+        }
+        for &(j, a) in rest {
+            for (o, kj) in out.iter_mut().zip(&k[j * n..(j + 1) * n]) {
+                *o += a * kj;
+            }
+        }
+        for (o, yi) in out.iter_mut().zip(y) {
+            *o = yi + h * *o;
+        }
+    }
+
+    /// Splitmix64 mapped to values of widely varying magnitude and sign,
+    /// so that the order of the additions shows in the last bits.
+    fn random(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        let u = (z >> 11) as f64 / (1u64 << 53) as f64;
+        let e = ((z & 0x3f) as i32) - 32;
+        (2.0 * u - 1.0) * 2f64.powi(e / 4)
+    }
+
+    #[test]
+    fn fused_combination_is_the_multi_pass_one_bit_for_bit() {
+        let mut state = 7;
+        let mut lengths = Vec::new();
+        // Odd and even sizes, below and above the vector widths.
+        for n in [1, 2, 3, 5, 8, 13, 64, 131] {
+            let k: Vec<f64> = (0..STAGES_DENSE * n).map(|_| random(&mut state)).collect();
+            let y: Vec<f64> = (0..n).map(|_| random(&mut state)).collect();
+            let h = random(&mut state);
+            for row in A
+                .iter()
+                .chain([B, E5, BHH].iter())
+                .filter(|r| !r.is_empty())
+            {
+                lengths.push(row.len());
+                let (mut fused, mut passes) = (vec![0.0; n], vec![0.0; n]);
+                combine(&mut fused, &y, h, row, &k, n);
+                combine_passes(&mut passes, &y, h, row, &k);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&fused),
+                    bits(&passes),
+                    "row of {} at n = {n}",
+                    row.len()
+                );
+                // The general loop (rows longer than the dispatched lengths).
+                fused_any(&mut fused, &y, h, row, &k, n);
+                assert_eq!(
+                    bits(&fused),
+                    bits(&passes),
+                    "row of {} at n = {n}",
+                    row.len()
+                );
+            }
+        }
+        lengths.sort_unstable();
+        lengths.dedup();
+        assert_eq!(lengths, (1..=9).collect::<Vec<_>>());
+    }
+
+    /// The solution update and the error norm against their multi-pass
+    /// forms (as they were before the passes were fused).
+    #[allow(clippy::needless_range_loop)] // the references read as the formulas, by index
+    #[test]
+    fn fused_update_and_norm_are_the_multi_pass_ones_bit_for_bit() {
+        let mut state = 11;
+        for n in [1, 3, 8, 13, 131] {
+            let mut d = Dop853::new(Options::new(1e-9, 1e-11));
+            d.reserve(n, 0);
+            for v in d.k.iter_mut() {
+                *v = random(&mut state);
+            }
+            let y: Vec<f64> = (0..n).map(|_| random(&mut state)).collect();
+            let comp: Vec<f64> = (0..n).map(|_| 1e-17 * random(&mut state)).collect();
+            d.comp.copy_from_slice(&comp);
+            let h = random(&mut state);
+
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let (j0, b0) = B[0];
+            let mut bsum: Vec<f64> = (0..n).map(|i| b0 * d.k[j0 * n + i]).collect();
+            for &(j, b) in &B[1..] {
+                for i in 0..n {
+                    bsum[i] += b * d.k[j * n + i];
+                }
+            }
+            let (mut y_new, mut comp_new) = (vec![0.0; n], vec![0.0; n]);
+            for i in 0..n {
+                let inc = h * bsum[i] + comp[i];
+                y_new[i] = y[i] + inc;
+                comp_new[i] = inc - (y_new[i] - y[i]);
+            }
+            d.solution(h, &y);
+            assert_eq!(bits(&d.bsum), bits(&bsum));
+            assert_eq!(bits(&d.y_new), bits(&y_new));
+            assert_eq!(bits(&d.comp_new), bits(&comp_new));
+
+            let rtols = [
+                Tol::Scalar(1e-9),
+                Tol::Vector((0..n).map(|i| 1e-9 * (1 + i) as f64).collect()),
+            ];
+            let atols = [
+                Tol::Scalar(1e-11),
+                Tol::Vector((0..n).map(|i| 1e-12 * (1 + i % 5) as f64).collect()),
+            ];
+            for (rtol, atol) in rtols
+                .iter()
+                .flat_map(|r| atols.iter().map(move |a| (r.clone(), a.clone())))
+            {
+                d.options.rtol = rtol;
+                d.options.atol = atol;
+                for range in [0..n, 0..n / 2, n / 3..n] {
+                    let (lo, hi) = (range.start, range.end);
+                    let e5_sum = |i: usize| {
+                        let (j0, c0) = E5[0];
+                        let mut e = c0 * d.k[j0 * n + i];
+                        for &(j, c) in &E5[1..] {
+                            e += c * d.k[j * n + i];
+                        }
+                        e
+                    };
+                    let e3_sum = |i: usize| {
+                        let mut e = d.bsum[i];
+                        for &(j, c) in BHH {
+                            e -= c * d.k[j * n + i];
+                        }
+                        e
+                    };
+                    let (mut err5, mut err3) = (0.0, 0.0);
+                    for i in lo..hi {
+                        let m = y[i].abs().max(d.y_new[i].abs());
+                        let sk = 1.0 / (d.options.atol.at(i) + d.options.rtol.at(i) * m);
+                        let (e5, e3) = (e5_sum(i), e3_sum(i));
+                        err5 += (e5 * sk) * (e5 * sk);
+                        err3 += (e3 * sk) * (e3 * sk);
+                    }
+                    let expected = if hi == lo {
+                        0.0
+                    } else {
+                        let mut deno = err5 + 0.01 * err3;
+                        if deno <= 0.0 {
+                            deno = 1.0;
+                        }
+                        h.abs() * err5 * (1.0 / ((hi - lo) as f64 * deno)).sqrt()
+                    };
+                    let got = d.block_norm(h, &y, range);
+                    assert_eq!(got.to_bits(), expected.to_bits(), "n = {n}, {lo}..{hi}");
+                }
+            }
+        }
     }
 }
