@@ -244,6 +244,12 @@ fn scaled_squares(
     }
 }
 
+/// The smallest dimension integrated by the AVX copy of the step. With 10
+/// components (the peers bench) it was 2-4% slower than the baseline copy,
+/// its vector loops being mostly remainder; with 110 it was 22% faster.
+#[cfg(target_arch = "x86_64")]
+const AVX_MIN_DIM: usize = 16;
+
 #[inline]
 fn all_finite(v: &[f64]) -> bool {
     v.iter().all(|x| x.is_finite())
@@ -331,6 +337,49 @@ impl Dop853 {
         if self.options.method == Method::Vern9 {
             return self.integrate_vern9(sys, t0, t1, y, events, observer, controlled);
         }
+        #[cfg(target_arch = "x86_64")]
+        if n >= AVX_MIN_DIM && std::is_x86_feature_detected!("avx") {
+            // SAFETY: the processor has AVX (checked just above).
+            return unsafe { self.integrate_avx(sys, t0, t1, y, events, observer, controlled) };
+        }
+        self.integrate_body(sys, t0, t1, y, events, observer, controlled)
+    }
+
+    /// [`Dop853::integrate_body`] compiled with AVX enabled (the stage
+    /// combinations and the error norm are inlined into it): four-wide
+    /// vector operations where the baseline target has two-wide ones. Rust
+    /// does not contract `a * b + c` into a fused multiply-add, so both
+    /// copies round alike and give the same results bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn integrate_avx<S: OdeSystem + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        events: &mut [Event<'_>],
+        observer: &mut O,
+        controlled: usize,
+    ) -> Result<Outcome, IntegrationError> {
+        self.integrate_body(sys, t0, t1, y, events, observer, controlled)
+    }
+
+    /// [`Dop853::integrate`] after the checks of its arguments.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn integrate_body<S: OdeSystem + ?Sized, O: Observer + ?Sized>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        t1: f64,
+        y: &mut [f64],
+        events: &mut [Event<'_>],
+        observer: &mut O,
+        controlled: usize,
+    ) -> Result<Outcome, IntegrationError> {
+        let n = y.len();
         self.reserve(n, events.len());
         self.comp.fill(0.0);
         let mut stats = Stats::default();
@@ -647,6 +696,7 @@ impl Dop853 {
     }
 
     /// Stages 1..=11 and the 8th-order solution `y_new`; stage 0 is `f(t, y)`.
+    #[inline(always)]
     fn stages<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, y: &[f64]) {
         let n = self.n;
         for s in 1..STAGES {
@@ -687,6 +737,7 @@ impl Dop853 {
 
     /// Hairer's error norm blending the 5th- and 3rd-order estimators (the
     /// larger of the two blocks' norms with [`Options::norm_split`]).
+    #[inline(always)]
     fn error_norm(&mut self, h: f64, y: &[f64], controlled: usize) -> f64 {
         match self.options.norm_split {
             Some(k) if k > 0 && k < controlled => {
@@ -701,6 +752,7 @@ impl Dop853 {
     /// scaled squares are formed in one vectorizable pass into scratch; the
     /// sums are then taken in component order (a separate pass, since a
     /// vectorized sum would round differently).
+    #[inline(always)]
     fn block_norm(&mut self, h: f64, y: &[f64], range: std::ops::Range<usize>) -> f64 {
         let controlled = range.len();
         if controlled == 0 {
@@ -1076,6 +1128,61 @@ mod tests {
                     assert_eq!(got.to_bits(), expected.to_bits(), "n = {n}, {lo}..{hi}");
                 }
             }
+        }
+    }
+
+    /// The AVX copy of the step and the baseline copy give the same steps
+    /// and the same state, bit for bit (on a processor without AVX there is
+    /// only the baseline copy).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_copy_is_the_baseline_copy_bit_for_bit() {
+        if !std::is_x86_feature_detected!("avx") {
+            return;
+        }
+        // A ring of coupled nonlinear oscillators, 2 x 20 components.
+        let m = 20;
+        let mut sys = |t: f64, y: &[f64], dy: &mut [f64]| {
+            for i in 0..m {
+                let (x, v) = (y[i], y[m + i]);
+                let next = y[(i + 1) % m];
+                dy[i] = v;
+                dy[m + i] =
+                    -x - 0.3 * x * x * x + 0.2 * (next - x) + 0.05 * (t * (1 + i) as f64).sin();
+            }
+        };
+        let y0: Vec<f64> = (0..2 * m)
+            .map(|i| 0.1 * ((i * 7 % 11) as f64 - 5.0))
+            .collect();
+        let rtol = Tol::Vector((0..2 * m).map(|i| 1e-11 * (1 + i % 3) as f64).collect());
+        for options in [
+            Options::new(1e-12, 1e-12),
+            Options::new(1e-10, 1e-12).with_tolerances(rtol, 1e-13),
+            Options {
+                norm_split: Some(m),
+                ..Options::new(1e-11, 1e-11)
+            },
+        ] {
+            let mut run = |avx: bool| {
+                let mut d = Dop853::new(options.clone());
+                let mut y = y0.clone();
+                let controlled = d.options.validate(y.len()).unwrap();
+                let out = if avx {
+                    // SAFETY: the processor has AVX (checked above).
+                    unsafe {
+                        d.integrate_avx(&mut sys, 0.0, 7.0, &mut y, &mut [], &mut (), controlled)
+                    }
+                } else {
+                    d.integrate_body(&mut sys, 0.0, 7.0, &mut y, &mut [], &mut (), controlled)
+                };
+                (
+                    out.unwrap(),
+                    y.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                )
+            };
+            let (base, avx) = (run(false), run(true));
+            assert!(base.0.stats.accepted > 50);
+            assert_eq!(base, avx);
         }
     }
 }
