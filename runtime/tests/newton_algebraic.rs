@@ -239,11 +239,18 @@ fn bad_setup_is_an_error_not_a_panic() {
     assert_eq!(s.evaluations, 0);
 }
 
+/// A residual function with its optional Jacobian.
+type Residuals = fn(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String>;
+
+/// Evaluations with a Jacobian, without one, and the first unknown of each.
+type Log = std::cell::RefCell<(usize, usize, Vec<f64>)>;
+
+/// A residual closure (what [`Algebraic`] evaluates).
+trait Evaluate: FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String> {}
+impl<F: FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String>> Evaluate for F {}
+
 /// Counts evaluations with and without the Jacobian, and records the points.
-fn counting(
-    f: fn(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String>,
-    log: &std::cell::RefCell<(usize, usize, Vec<f64>)>,
-) -> impl FnMut(&[f64], &mut [f64], Option<&mut [f64]>) -> Result<(), String> + '_ {
+fn counting(f: Residuals, log: &Log) -> impl Evaluate + '_ {
     move |x, r, j| {
         let mut l = log.borrow_mut();
         if j.is_some() {
