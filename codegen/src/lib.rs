@@ -19,7 +19,8 @@
 //! assert_eq!(prog.to_text(&[]).lines().count(), 3); // t0 = sqrt(...), out[0], out[1]
 //! ```
 //!
-//! Modules, one idea each: [`ir`] (the hash-consed arena), [`ops`] and
+//! Modules, one idea each: [`ir`] (the hash-consed arena, hashed by
+//! [`fast_hash`]), [`ops`] and
 //! [`vector`] (constructors), [`simplify`] (the rewrite rules and their domain
 //! argument), [`diff`], [`subst`], [`eval`], [`cse`] ([`Program`]), [`emit`],
 //! [`pretty`] (source layout of emitted tokens), [`recip`] (fewer divisions in a program), [`print`](mod@print),
