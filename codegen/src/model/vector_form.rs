@@ -13,7 +13,7 @@
 //! `sin`, a vector literal, a division by a sum) get no vector form: the scalar
 //! listing stands alone. Control laws the algebra cannot substitute into the
 //! rates (`sign`, `sqrt`, `unit(cross(f, sigma))`) enter the Jacobian blocks
-//! by the chain rule ([`chain`]).
+//! by the chain rule (module `chain`).
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
