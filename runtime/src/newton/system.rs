@@ -45,7 +45,9 @@ pub trait System {
 
     /// Write `R(x)` into `r` (unscaled). When `jacobian` is given, also write
     /// `dR/dx` into it, row-major (`residuals().len()` rows of
-    /// `unknowns().len()` entries), unscaled.
+    /// `unknowns().len()` entries), unscaled. `r` must not depend on whether
+    /// the Jacobian is asked for: [`solve`](super::solve) evaluates a trial
+    /// point with or without it and compares the residuals alike.
     fn evaluate(
         &mut self,
         x: &[f64],
