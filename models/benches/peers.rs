@@ -405,15 +405,34 @@ fn main() {
         if beta != 0.0 {
             println!("(step-size controller with beta = {beta})\n");
         }
-        // (method, safety factor of the step-size controller)
+        // (method, safety factor of the step-size controller, predictive
+        // step bound): the default controller, and Hairer's alone as the
+        // baseline of the same run.
         let configs = [
-            (Method::Dop853, 0.9),
-            (Method::Vern9, 0.9),
-            (Method::Vern9, 0.7),
+            (Method::Dop853, 0.9, true),
+            (Method::Dop853, 0.9, false),
+            (Method::Vern9, 0.9, true),
+            (Method::Vern9, 0.9, false),
+            (Method::Vern9, 0.8, true),
+            (Method::Vern9, 0.7, true),
+            (Method::Vern9, 0.7, false),
         ];
-        for (method, safety) in configs {
+        let label = |(method, safety, predictive): (Method, f64, bool)| {
+            let controller = if predictive {
+                ""
+            } else {
+                ", Hairer's controller alone"
+            };
+            format!("{method:?}, safety {safety}{controller}")
+        };
+        for config in configs {
+            let (method, safety, predictive) = config;
+            let name = label(config);
             for tol in tols {
-                let mut options = Options::new(tol, tol).with_beta(beta).with_method(method);
+                let mut options = Options::new(tol, tol)
+                    .with_beta(beta)
+                    .with_method(method)
+                    .with_predictive(predictive);
                 options.safety = safety;
                 let mut prop = Propagator::new(model, &PARAMS, options).unwrap();
                 let mut y = yref;
@@ -425,16 +444,16 @@ fn main() {
                         });
                         let err = err_ref(&y);
                         println!(
-                            "| {method:?}, safety {safety} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                            "| {name} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
                             out.stats.accepted,
                             out.stats.rejected,
                             fmt(med),
                             fmt(min)
                         );
-                        rows_1a.push(((method, safety), tol, med, err));
+                        rows_1a.push((config, tol, med, err));
                     }
                     Err(e) => {
-                        println!("| {method:?}, safety {safety} | {tol:.0e} | fails: {e} | | |")
+                        println!("| {name} | {tol:.0e} | fails: {e} | | |")
                     }
                 }
             }
@@ -449,10 +468,11 @@ fn main() {
                     .min_by(|a, b| a.2 .0.total_cmp(&b.2 .0))
                 {
                     Some((_, tol, med, err)) => println!(
-                        "\nat err <= {target:.1e}, {config:?}: rtol {tol:.0e}, {} (err {err:.1e})",
+                        "\nat err <= {target:.1e}, {}: rtol {tol:.0e}, {} (err {err:.1e})",
+                        label(config),
                         fmt(*med)
                     ),
-                    None => println!("\nat err <= {target:.1e}, {config:?}: not reached"),
+                    None => println!("\nat err <= {target:.1e}, {}: not reached", label(config)),
                 }
             }
         }

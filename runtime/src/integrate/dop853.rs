@@ -1,6 +1,7 @@
 //! The adaptive DOP853 integrator (Dormand-Prince 8(5,3), Hairer's controller).
 
 use super::events::brent;
+use super::predictive::Predictive;
 use super::tableau::{A, B, BHH, C, D, E5, STAGES, STAGES_DENSE};
 use super::{vern9, vern9_tableau};
 use super::{
@@ -427,6 +428,8 @@ impl Dop853 {
             1.0 / self.options.shrink_limit,
         );
         let mut reject = false;
+        let mut predictive = Predictive::default();
+        let floor = Predictive::floor_factor(8.0);
         let mut t = t0;
         loop {
             if stats.steps() >= self.options.max_steps {
@@ -498,6 +501,10 @@ impl Dop853 {
                     return Err(IntegrationError::NonFinite { t: t_new });
                 }
                 continue;
+            }
+            if self.options.predictive {
+                h_new = h / predictive.divisor(h, fac, fac11, safety, fac_min, fac_max);
+                predictive.accept(h, fac11, floor);
             }
             stats.accepted += 1;
             stats.last_step = h.abs();

@@ -65,6 +65,7 @@ mod observer;
 mod options;
 #[cfg(test)]
 mod order_conditions;
+mod predictive;
 mod rk4;
 mod system;
 pub mod tableau;

@@ -105,6 +105,13 @@ pub struct Options {
     /// uses the current error only; he suggests `0.04` where the controller
     /// oscillates (a step rejected after every accepted one).
     pub beta: f64,
+    /// Gustafsson's predictive bound on the step after an accepted one
+    /// (on by default): the step is the shorter of the standard
+    /// controller's and the one extrapolated from the last two accepted
+    /// steps' errors, which avoids the rejections where the error constant
+    /// grows from step to step. See `predictive.rs` for the rule and the
+    /// numbers; `false` is Hairer's controller alone.
+    pub predictive: bool,
     /// The Runge-Kutta pair ([`Method::Dop853`] by default).
     pub method: Method,
 }
@@ -126,6 +133,7 @@ impl Options {
             shrink_limit: 0.333,
             grow_limit: 6.0,
             beta: 0.0,
+            predictive: true,
             method: Method::Dop853,
         }
     }
@@ -164,6 +172,12 @@ impl Options {
     /// Sets the PI stabilization exponent of the step-size controller.
     pub fn with_beta(mut self, beta: f64) -> Self {
         self.beta = beta;
+        self
+    }
+
+    /// Turns [`Options::predictive`] on or off.
+    pub fn with_predictive(mut self, predictive: bool) -> Self {
+        self.predictive = predictive;
         self
     }
 

@@ -15,6 +15,7 @@
 //! [`IntegrationError::Unsupported`].
 
 use super::lane::Lane;
+use super::predictive::Predictive;
 pub(crate) use super::vern9_kernel::Eval;
 use super::vern9_kernel::{error_norm, solution, stages};
 use super::vern9_tableau::STAGES;
@@ -244,11 +245,13 @@ where
     let mut reject = [false; 4];
     let mut last = [false; 4];
     let mut fac_old = [1e-4_f64; 4];
+    let mut predictive = [Predictive::default(); 4];
     let (safety, beta) = (options.safety, options.beta);
     let (fac_min, fac_max) = (1.0 / options.grow_limit, 1.0 / options.shrink_limit);
     // Hairer's controller for an error estimate of order 8: the step is
     // scaled by err^-(1/9 - beta/5) * err_old^beta.
     let expo = 1.0 / 9.0 - 0.2 * beta;
+    let floor = Predictive::floor_factor(9.0);
     // Stage 0 is f(t, y), evaluated after every accepted step (Vern9 has
     // no first-same-as-last stage) and kept over rejections.
     let mut need_k0 = false;
@@ -344,6 +347,10 @@ where
                 reject[l] = true;
                 h[l] /= fac_max.min(fac11 / safety);
                 continue;
+            }
+            if options.predictive {
+                h_new = h[l] / predictive[l].divisor(h[l], fac, fac11, safety, fac_min, fac_max);
+                predictive[l].accept(h[l], fac11, floor);
             }
             stats[l].accepted += 1;
             stats[l].last_step = h[l].abs();
