@@ -13,7 +13,8 @@
 //! and `sqrt(x)` of an `x` that cannot be negative counts as `x^(1/2)` (so
 //! that `|r|`, `|r|^2 = r.r`, `|r|^3` and `|r|^5` share the base `r.r`).
 //! A base in at least two denominators gets one reciprocal, `1 / base` (or
-//! `1 / sqrt(base)` when a half power occurs), and its powers are products
+//! `1 / sqrt(base)` when a half power occurs, or `sqrt(base) * (1 / base)`
+//! where latency counts, [`Goal::Latency`]), and its powers are products
 //! of that reciprocal; each quotient whose bases all have one becomes
 //! `num * (1/c) * prod(recip^k)`. A base in a single denominator, and every
 //! quotient that involves one, is left alone (a reciprocal would not save a
@@ -190,6 +191,25 @@ struct Builder<'p> {
     /// Nodes the program computes anyway: its temporaries, the powers of
     /// reciprocals and the reciprocal of each denominator.
     shared: HashSet<ExprId>,
+    goal: Goal,
+}
+
+/// What the emitted code is evaluated for, which decides how a half-power
+/// reciprocal `1 / sqrt(x)` is formed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Goal {
+    /// Many independent evaluations (Jacobians, lanes, batches): the fewest
+    /// operations, `1 / sqrt(x)`.
+    Throughput,
+    /// One evaluation waited for by the next (the right-hand side between
+    /// an integrator's stages): the shortest chain, `sqrt(x) * (1 / x)`,
+    /// whose square root and division run side by side (about 22 cycles
+    /// instead of 32 on current x86-64). Measured on the Bryson-Ho
+    /// propagation (BENCHMARKS.md): about a tenth of the time. The
+    /// reciprocal `1 / x` overflows for a subnormal `x`, where `1 / sqrt(x)`
+    /// would not; the square root of a subnormal sum of squares is below
+    /// 1.5e-154, far outside any model's scale.
+    Latency,
 }
 
 impl Builder<'_> {
@@ -271,14 +291,20 @@ impl Builder<'_> {
         }
         let e = if k == 1 {
             let half = self.powers[&base].0;
-            let den = if half {
-                let x = self.map[base];
-                self.raw(Node::Call(Func::Sqrt, x))
-            } else {
-                self.map[base]
-            };
+            let x = self.map[base];
             let one = self.raw(Node::Const(1.0));
-            self.raw(Node::Bin(Op2::Div, one, den))
+            match (half, self.goal) {
+                (true, Goal::Latency) => {
+                    let root = self.raw(Node::Call(Func::Sqrt, x));
+                    let inv = self.raw(Node::Bin(Op2::Div, one, x));
+                    self.raw(Node::Bin(Op2::Mul, root, inv))
+                }
+                (true, Goal::Throughput) => {
+                    let root = self.raw(Node::Call(Func::Sqrt, x));
+                    self.raw(Node::Bin(Op2::Div, one, root))
+                }
+                (false, _) => self.raw(Node::Bin(Op2::Div, one, x)),
+            }
         } else {
             let a = self.power(base, k / 2);
             let b = self.power(base, k - k / 2);
@@ -330,8 +356,13 @@ impl Builder<'_> {
 
 impl Program {
     /// The same outputs with as few divisions as the module docs describe
-    /// (a clone when that does not lower the count).
+    /// (a clone when that does not lower the count), for [`Goal::Throughput`].
     pub fn with_fewer_divisions(&self) -> Program {
+        self.with_fewer_divisions_for(Goal::Throughput)
+    }
+
+    /// [`Program::with_fewer_divisions`] for the given [`Goal`].
+    pub fn with_fewer_divisions_for(&self, goal: Goal) -> Program {
         let qs = quotients(&self.nodes);
         let selected = select(&qs);
         let mut powers: HashMap<usize, (bool, HashMap<i64, ExprId>)> = HashMap::new();
@@ -357,6 +388,7 @@ impl Program {
             powers,
             ready,
             shared: HashSet::new(),
+            goal,
         };
         let by_node: HashMap<usize, &Quotient> = qs
             .iter()
@@ -398,6 +430,47 @@ mod tests {
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / a.abs().max(b.abs())
+    }
+
+    /// For latency the half-power reciprocal is `sqrt(x) * (1/x)`: the
+    /// same divisions and square roots, one multiplication more, and values
+    /// within a few ulps of `1 / sqrt(x)`.
+    #[test]
+    fn the_latency_goal_forms_the_inverse_root_from_the_root_and_the_reciprocal() {
+        use super::Goal;
+        let mut g = Graph::new();
+        let lam = g.vector_symbol("lam", SymKind::Costate);
+        let ln = g.norm(lam);
+        let syms: Vec<Sym> = ["lam[0]", "lam[1]", "lam[2]"]
+            .map(|s| g.sym(s).unwrap())
+            .to_vec();
+        let mut outs: Vec<_> = syms
+            .iter()
+            .map(|&s| {
+                let l = g.sym_expr(s);
+                g.div(l, ln)
+            })
+            .collect();
+        outs.push(ln);
+        let before = Program::new(&g, &outs);
+        let throughput = before.with_fewer_divisions_for(Goal::Throughput);
+        let latency = before.with_fewer_divisions_for(Goal::Latency);
+        let (t, l) = (throughput.op_count(), latency.op_count());
+        assert_eq!((t.div, l.div), (1, 1), "{t} / {l}");
+        assert_eq!(l.calls, t.calls, "the root is shared with |lam|");
+        assert_eq!(l.mul, t.mul + 1, "{t} / {l}");
+        for point in [
+            [1.0, 0.1, -0.05],
+            [-0.3, 2.0, 0.7],
+            [1e-3, 4e-3, -2e-3],
+            [3e5, -1e5, 2e4],
+        ] {
+            let env = |s: Sym| point[s.index()];
+            let exact = before.eval(&env);
+            for (x, y) in exact.iter().zip(latency.eval(&env)) {
+                assert!(rel(*x, y) <= 1e-15, "{x} vs {y}");
+            }
+        }
     }
 
     /// `gm r_i / |r|^3`, its derivatives (`|r|^-5`), `thrust / m`, `thrust / m^2`

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
+use crate::recip::Goal;
 use crate::{ExprId, Program, Sym};
 
 use super::audit::Audit;
@@ -61,9 +62,16 @@ impl Reads {
 }
 
 /// Scalar type of a generated body.
+/// Largest right-hand side (operations after common subexpressions) that
+/// is always inlined into its callers.
+const INLINE_ALWAYS_OPS: usize = 400;
+
 #[derive(Clone, Copy)]
 enum Num {
     F64,
+    /// `f64` for the right-hand side, whose evaluations follow one another
+    /// through the integrator's stages ([`crate::recip::Goal::Latency`]).
+    F64Chained,
     Dual,
 }
 
@@ -98,6 +106,7 @@ fn body(
     // checks and keep the plain quotients.
     let prog = match num {
         Num::F64 => prog.with_fewer_divisions(),
+        Num::F64Chained => prog.with_fewer_divisions_for(Goal::Latency),
         Num::Dual => prog,
     };
     let used = prog.symbols();
@@ -118,7 +127,7 @@ fn body(
     let read = |s: Sym| reads.read(s);
     let write_kept = |k: usize| write(kept[k]);
     tokens.extend(match num {
-        Num::F64 => prog.emit_f64(&read, &write_kept),
+        Num::F64 | Num::F64Chained => prog.emit_f64(&read, &write_kept),
         Num::Dual => prog.emit_dual(&read, &write_kept, &quote!(D)),
     });
     (tokens, uses_t)
@@ -403,15 +412,28 @@ impl Emitter<'_, '_> {
     fn rhs_fn(&self) -> TokenStream {
         let (b, t) = self.body(
             &self.d.rhs,
-            Num::F64,
+            Num::F64Chained,
             false,
             &write_to(quote!(dy)),
             std::slice::from_ref(&self.dy_sink()),
         );
         let rt = t_param(t, quote!(f64));
         let (dim_l, np_l) = (lit(self.dim), lit(self.np));
+        // A small right-hand side is inlined into the integrator's step, so
+        // that it is compiled into the step's AVX copy and its chain of
+        // latencies overlaps the stage arithmetic (Bryson-Ho with Vern9:
+        // 4 % faster, BENCHMARKS.md); a large one is left to the compiler,
+        // since each of the integrators' call sites would get a copy.
+        let ops = Program::new(&self.d.lowered.g, &self.d.rhs)
+            .op_count()
+            .total();
+        let inline = if ops <= INLINE_ALWAYS_OPS {
+            quote!(#[inline(always)])
+        } else {
+            quote!(#[inline])
+        };
         quote! {
-            #[inline]
+            #inline
             fn rhs(&self, #rt, y: &[f64], p: &[f64], dy: &mut [f64]) {
                 debug_assert_eq!(y.len(), #dim_l);
                 debug_assert_eq!(p.len(), #np_l);

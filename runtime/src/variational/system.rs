@@ -22,6 +22,10 @@ pub(crate) struct VariationalSystem<'a, M: Model + ?Sized, I: Inputs + ?Sized> {
 }
 
 impl<M: Model + ?Sized, I: Inputs + ?Sized> OdeSystem for VariationalSystem<'_, M, I> {
+    // Forced inline so that the model's methods are called from the
+    // integrator's step itself: a small generated right-hand side is then
+    // inlined there too and compiled into the step's AVX copy.
+    #[inline(always)]
     fn rhs(&mut self, t: f64, z: &[f64], dz: &mut [f64]) {
         let dim = self.dim;
         self.inputs.fill(t, self.p);
