@@ -72,7 +72,10 @@ fn fixed_steps_converge_with_order_nine() {
         assert_eq!(stats.evaluations, 16 * steps);
         max_diff(&y, &start)
     };
-    let e: Vec<f64> = [40, 80, 160].iter().map(|&n| err(n)).collect();
+    // 30, 60 and 120 steps keep the error (1e-6 to 3e-12) a thousand times
+    // above rounding; at 160 steps (1.6e-13) the rounding of the stage sums
+    // moved the observed order by 0.3.
+    let e: Vec<f64> = [30, 60, 120].iter().map(|&n| err(n)).collect();
     let orders: Vec<f64> = e.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
     println!("fixed-step errors {e:?}, observed orders {orders:?}");
     for p in &orders {

@@ -27,20 +27,31 @@ impl<T, F: FnMut(T, &[T], &mut [T])> Eval<T> for F {
 }
 
 /// `out = y + h sum_j A[S][j] k_j` (`k` holds stages `0..S`, `n` each).
+///
+/// The newest stage the row uses, `k_last`, is added last and outside the
+/// sum, `(y + h sum_{j<last} a_j k_j) + (h a_last) k_last`: each stage waits
+/// for the previous one's right-hand side, and written this way the older
+/// terms are summed while that right-hand side is evaluated, and the chain
+/// from `k_last` to the next evaluation is one multiplication and one
+/// addition instead of two of each (Bryson-Ho, Vern9 at 1e-12: 3 % less
+/// time, BENCHMARKS.md).
 #[inline(always)]
 fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
     let row = &A_DENSE[S];
     assert!(k.len() >= S * n && out.len() >= n && y.len() >= n);
+    let last = (0..S).rev().find(|&j| row[j] != 0.0).unwrap_or(0);
+    let h_last = h * row[last];
     for i in 0..n {
         T::per_component();
         let mut acc = T::splat(0.0);
-        for (j, &a) in row.iter().enumerate().take(S) {
+        for (j, &a) in row.iter().enumerate().take(last) {
             if a != 0.0 {
                 // SAFETY: j < S and i < n, and k holds S * n entries (asserted).
                 acc = acc + unsafe { *k.get_unchecked(j * n + i) } * a;
             }
         }
-        out[i] = y[i] + h * acc;
+        // SAFETY: last < S and i < n (asserted above).
+        out[i] = (y[i] + h * acc) + h_last * unsafe { *k.get_unchecked(last * n + i) };
     }
 }
 
