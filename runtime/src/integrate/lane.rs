@@ -24,6 +24,10 @@ pub(crate) trait Lane:
     fn abs(self) -> Self;
     fn max(self, o: Self) -> Self;
     fn sqrt(self) -> Self;
+    /// `self * a + b` with one rounding. Only for code compiled with the
+    /// `fma` target feature (elsewhere it is a slow library call): see
+    /// [`mul_add`].
+    fn fused(self, a: Self, b: Self) -> Self;
     /// Called once per component in the kernels' loops over components.
     /// For four lanes it keeps LLVM's loop vectorizer from widening the
     /// loop across components (it would interleave two components' lanes
@@ -58,6 +62,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn fused(self, a: Self, b: Self) -> Self {
+        f64::mul_add(self, a, b)
     }
 }
 
@@ -96,5 +104,20 @@ impl Lane for F64x4 {
     #[inline(always)]
     fn sqrt(self) -> Self {
         F64x4::sqrt(self)
+    }
+    #[inline(always)]
+    fn fused(self, a: Self, b: Self) -> Self {
+        F64x4(std::array::from_fn(|l| self.0[l].mul_add(a.0[l], b.0[l])))
+    }
+}
+
+/// `a * b + c`: one fused multiply-add when `FUSED` (the step's copy
+/// compiled for FMA), a multiplication and an addition otherwise.
+#[inline(always)]
+pub(crate) fn mul_add<T: Lane, const FUSED: bool>(a: T, b: T, c: T) -> T {
+    if FUSED {
+        a.fused(b, c)
+    } else {
+        a * b + c
     }
 }

@@ -126,11 +126,16 @@ fn initial_step<T: Lane, F: Eval<T> + ?Sized>(
 /// y_old, y_new)` sees every accepted step of a one-wide integration (it is
 /// not called for lanes).
 ///
-/// On x86-64 processors with AVX the step runs in a copy of the code
-/// compiled for AVX (four-wide vector operations where the baseline target
-/// has two-wide ones), chosen at run time. Rust does not contract `a * b + c`
-/// into a fused multiply-add, so both copies round alike and give the same
-/// results bit for bit.
+/// On x86-64 processors with AVX and FMA (every one since 2013) the step
+/// runs in a copy of the code compiled for them (four-wide vector
+/// operations where the baseline target has two-wide ones), chosen at run
+/// time, whose stage sums, solution and error estimate are fused
+/// multiply-adds: one rounding instead of two, and a shorter chain from one
+/// stage's right-hand side to the next (Bryson-Ho at 1e-12: 7 % less time,
+/// BENCHMARKS.md). Results therefore differ in the last bits from those of
+/// the baseline copy, which other processors run; on one processor they
+/// are the same on every run, and a lane of the four-wide integrator gives
+/// the one-wide integrator's bits.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drive<T: Lane, F, O>(
     work: &mut Work<T>,
@@ -148,16 +153,17 @@ where
     O: FnMut(f64, f64, &[T], &[T]) -> Flow,
 {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the processor has AVX (checked just above).
+    if std::is_x86_feature_detected!("avx") && std::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor has AVX and FMA (checked just above).
         return unsafe { drive_avx(work, options, controlled, eval, t0, t1, y, active, on_step) };
     }
-    drive_body(work, options, controlled, eval, t0, t1, y, active, on_step)
+    drive_body::<T, F, O, false>(work, options, controlled, eval, t0, t1, y, active, on_step)
 }
 
-/// [`drive_body`] compiled with AVX enabled (the kernels are inlined into it).
+/// [`drive_body`] compiled with AVX and FMA enabled, its multiply-adds
+/// fused (the kernels are inlined into it).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,fma")]
 #[allow(clippy::too_many_arguments)]
 unsafe fn drive_avx<T: Lane, F, O>(
     work: &mut Work<T>,
@@ -174,12 +180,12 @@ where
     F: Eval<T> + ?Sized,
     O: FnMut(f64, f64, &[T], &[T]) -> Flow,
 {
-    drive_body(work, options, controlled, eval, t0, t1, y, active, on_step)
+    drive_body::<T, F, O, true>(work, options, controlled, eval, t0, t1, y, active, on_step)
 }
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn drive_body<T: Lane, F, O>(
+fn drive_body<T: Lane, F, O, const FUSED: bool>(
     work: &mut Work<T>,
     options: &Options,
     controlled: usize,
@@ -313,8 +319,8 @@ where
             }
             need_k0 = false;
         }
-        stages(&mut work.k, &mut work.y_tmp, y, tv, hv, n, eval);
-        solution(&mut work.y_new, &mut work.err, y, hv, &work.k, n);
+        stages::<T, F, FUSED>(&mut work.k, &mut work.y_tmp, y, tv, hv, n, eval);
+        solution::<T, FUSED>(&mut work.y_new, &mut work.err, y, hv, &work.k, n);
         let errv = error_norm(&work.err, y, &work.y_new, options, controlled);
         for l in 0..active {
             if done[l] {
@@ -406,8 +412,8 @@ pub(crate) fn fixed_steps<T: Lane, F: Eval<T> + ?Sized>(
     for step in 0..steps {
         let t = T::splat(t0 + step as f64 * h);
         eval.eval(t, y, &mut work.k[..n]);
-        stages(&mut work.k, &mut work.y_tmp, y, t, T::splat(h), n, eval);
-        solution(&mut work.y_new, &mut work.err, y, T::splat(h), &work.k, n);
+        stages::<T, F, false>(&mut work.k, &mut work.y_tmp, y, t, T::splat(h), n, eval);
+        solution::<T, false>(&mut work.y_new, &mut work.err, y, T::splat(h), &work.k, n);
         y.copy_from_slice(&work.y_new);
     }
 }

@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use super::lane::Lane;
+use super::lane::{mul_add, Lane};
 use super::vern9_tableau::{A_DENSE, B_DENSE, C, E_DENSE, STAGES};
 use super::{Options, Tol};
 
@@ -36,7 +36,13 @@ impl<T, F: FnMut(T, &[T], &mut [T])> Eval<T> for F {
 /// addition instead of two of each (Bryson-Ho, Vern9 at 1e-12: 3 % less
 /// time, BENCHMARKS.md).
 #[inline(always)]
-fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
+fn stage_input<T: Lane, const S: usize, const FUSED: bool>(
+    out: &mut [T],
+    y: &[T],
+    h: T,
+    k: &[T],
+    n: usize,
+) {
     let row = &A_DENSE[S];
     assert!(k.len() >= S * n && out.len() >= n && y.len() >= n);
     let last = (0..S).rev().find(|&j| row[j] != 0.0).unwrap_or(0);
@@ -47,18 +53,20 @@ fn stage_input<T: Lane, const S: usize>(out: &mut [T], y: &[T], h: T, k: &[T], n
         for (j, &a) in row.iter().enumerate().take(last) {
             if a != 0.0 {
                 // SAFETY: j < S and i < n, and k holds S * n entries (asserted).
-                acc = acc + unsafe { *k.get_unchecked(j * n + i) } * a;
+                let kj = unsafe { *k.get_unchecked(j * n + i) };
+                acc = mul_add::<T, FUSED>(kj, T::splat(a), acc);
             }
         }
         // SAFETY: last < S and i < n (asserted above).
-        out[i] = (y[i] + h * acc) + h_last * unsafe { *k.get_unchecked(last * n + i) };
+        let k_last = unsafe { *k.get_unchecked(last * n + i) };
+        out[i] = mul_add::<T, FUSED>(h_last, k_last, mul_add::<T, FUSED>(h, acc, y[i]));
     }
 }
 
 /// Stages `1..16` (stage 0, `f(t, y)`, is in `k[..n]`); `eval(t, y, dy)`
 /// is the right-hand side.
 #[inline(always)]
-pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized>(
+pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized, const FUSED: bool>(
     k: &mut [T],
     y_tmp: &mut [T],
     y: &[T],
@@ -74,7 +82,7 @@ pub(crate) fn stages<T: Lane, F: Eval<T> + ?Sized>(
         macro_rules! stage {
             ($($s:literal)*) => {
                 match s {
-                    $($s => stage_input::<T, $s>(y_tmp, y, h, done, n),)*
+                    $($s => stage_input::<T, $s, FUSED>(y_tmp, y, h, done, n),)*
                     _ => unreachable!("Vern9 has 16 stages"),
                 }
             };
@@ -93,7 +101,14 @@ const E_STAGES: [usize; 10] = [0, 7, 8, 9, 10, 11, 12, 13, 14, 15];
 /// The 9th-order solution `y_new = y + h sum b_j k_j` and the local error
 /// estimate `err = h sum (b_j - bhat_j) k_j`, in one pass.
 #[inline(always)]
-pub(crate) fn solution<T: Lane>(y_new: &mut [T], err: &mut [T], y: &[T], h: T, k: &[T], n: usize) {
+pub(crate) fn solution<T: Lane, const FUSED: bool>(
+    y_new: &mut [T],
+    err: &mut [T],
+    y: &[T],
+    h: T,
+    k: &[T],
+    n: usize,
+) {
     assert!(k.len() >= STAGES * n && y_new.len() >= n && err.len() >= n && y.len() >= n);
     // SAFETY: every stage index is below STAGES and i < n; k holds
     // STAGES * n entries (asserted).
@@ -102,13 +117,13 @@ pub(crate) fn solution<T: Lane>(y_new: &mut [T], err: &mut [T], y: &[T], h: T, k
         T::per_component();
         let mut b = T::splat(0.0);
         for j in B_STAGES {
-            b = b + at(j, i) * B_DENSE[j];
+            b = mul_add::<T, FUSED>(at(j, i), T::splat(B_DENSE[j]), b);
         }
         let mut e = T::splat(0.0);
         for j in E_STAGES {
-            e = e + at(j, i) * E_DENSE[j];
+            e = mul_add::<T, FUSED>(at(j, i), T::splat(E_DENSE[j]), e);
         }
-        y_new[i] = y[i] + h * b;
+        y_new[i] = mul_add::<T, FUSED>(h, b, y[i]);
         err[i] = h * e;
     }
 }
