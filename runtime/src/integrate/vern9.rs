@@ -340,7 +340,13 @@ where
                 }
                 continue;
             }
-            let fac11 = err.powf(expo);
+            // The factor needs a few digits only (it is clamped and scaled
+            // by the safety factor); single precision's `powf` costs a
+            // fraction of double's, which was 6 % of a propagation of the
+            // 10-equation Bryson-Ho system. An error beyond single
+            // precision's range gives 0 or infinity, which the clamp below
+            // maps where the double-precision factor would go.
+            let fac11 = f64::from((err as f32).powf(expo as f32));
             let fac = if beta == 0.0 {
                 fac11 / safety
             } else {
