@@ -62,7 +62,7 @@ impl Reads {
 }
 
 /// Scalar type of a generated body.
-/// Largest right-hand side (operations after common subexpressions) that
+/// Largest right-hand side (operations of the emitted program) that
 /// is always inlined into its callers.
 const INLINE_ALWAYS_OPS: usize = 400;
 
@@ -86,6 +86,9 @@ type Sink = (TokenStream, usize, std::ops::Range<usize>);
 /// its exact length (`let y = &y[..10];`): one bounds check up front, after
 /// which the compiler can prove every constant index in range and drop the
 /// per-access checks of the straight-line code.
+///
+/// Returns the statements, whether they read the independent variable, and
+/// the emitted program's operation count.
 fn body(
     d: &Derived,
     reads: &Reads,
@@ -94,7 +97,7 @@ fn body(
     skip_zeros: bool,
     write: &dyn Fn(usize) -> TokenStream,
     sinks: &[Sink],
-) -> (TokenStream, bool) {
+) -> (TokenStream, bool, usize) {
     let l = &d.lowered;
     let g = &l.g;
     let kept: Vec<usize> = (0..outputs.len())
@@ -130,7 +133,7 @@ fn body(
         Num::F64 | Num::F64Chained => prog.emit_f64(&read, &write_kept),
         Num::Dual => prog.emit_dual(&read, &write_kept, &quote!(D)),
     });
-    (tokens, uses_t)
+    (tokens, uses_t, prog.op_count().total())
 }
 
 fn t_param(used: bool, ty: TokenStream) -> TokenStream {
@@ -224,7 +227,8 @@ impl Emitter<'_, '_> {
         write: &dyn Fn(usize) -> TokenStream,
         sinks: &[Sink],
     ) -> (TokenStream, bool) {
-        body(self.d, &self.reads, outputs, num, skip_zeros, write, sinks)
+        let (tokens, uses_t, _) = body(self.d, &self.reads, outputs, num, skip_zeros, write, sinks);
+        (tokens, uses_t)
     }
 
     fn dy_sink(&self) -> Sink {
@@ -410,7 +414,9 @@ impl Emitter<'_, '_> {
     }
 
     fn rhs_fn(&self) -> TokenStream {
-        let (b, t) = self.body(
+        let (b, t, ops) = body(
+            self.d,
+            &self.reads,
             &self.d.rhs,
             Num::F64Chained,
             false,
@@ -424,9 +430,6 @@ impl Emitter<'_, '_> {
         // latencies overlaps the stage arithmetic (Bryson-Ho with Vern9:
         // 4 % faster, BENCHMARKS.md); a large one is left to the compiler,
         // since each of the integrators' call sites would get a copy.
-        let ops = Program::new(&self.d.lowered.g, &self.d.rhs)
-            .op_count()
-            .total();
         let inline = if ops <= INLINE_ALWAYS_OPS {
             quote!(#[inline(always)])
         } else {
