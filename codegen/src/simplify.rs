@@ -40,7 +40,8 @@
 //! | `x^0 = 1`, `x^1 = x`, `(x^m)^n = x^(m n)`, `(x y)^n = x^n y^n` when merging | `(x^m)^n = x^(mn)` holds for all real `x` incl. 0 and inf; kept only without `i32` overflow |
 //! | `x^-n = 1 / x^n` | rounding only |
 //! | `(-x)^n = x^n` (n even), `-(x^n)` (n odd) | |
-//! | `sqrt(x)^(2k) = x^k`, also inside a product (`sqrt(x) sqrt(x) = x`) | extends: `sqrt` of a negative number is NaN |
+//! | `sqrt(x)^(2k) = x^k`, also inside a product (`sqrt(x) sqrt(x) = x`), the powers of `sqrt(x)` summed first (`sqrt(x)^2 / sqrt(x) = sqrt(x)`) | extends: `sqrt` of a negative number is NaN |
+//! | `x^a sqrt(x)^k = sqrt(x)^(k + 2a)` for odd `k`, inside a product (`x / sqrt(x) = sqrt(x)`, `x^2 / sqrt(x) = sqrt(x)^3`) | extends at `x = 0` when `a`, `k` differ in sign (`0/0`); `sqrt` of a negative number is NaN |
 //! | `abs(x)^(2k) = x^(2k)` | |
 //! | `x^c = x^n` (`powf` with an integer constant `c = n`), `x^0.5 = sqrt(x)` | identical for every `x` up to rounding |
 //! | `sqrt(x^(2k)) = abs(x^k)` | never `x^k`: the sign is kept |
@@ -375,10 +376,6 @@ impl Graph {
                 p.changed |= k.abs() != 1;
                 self.collect(x, k * i64::from(n), p)
             }
-            Node::Call(Func::Sqrt, x) if k % 2 == 0 => {
-                p.changed = true;
-                self.collect(x, k / 2, p)
-            }
             Node::Call(Func::Abs, x) if k % 2 == 0 => {
                 p.changed = true;
                 self.collect(x, k, p)
@@ -408,18 +405,47 @@ impl Graph {
                 return None;
             }
         }
-        p.factors.sort_by_key(|f| f.0);
-        let mut merged: Vec<(ExprId, i64)> = Vec::with_capacity(p.factors.len());
         let collected = p.factors.len();
         p.collected = collected;
-        for (b, k) in p.factors.drain(..) {
-            match merged.last_mut() {
-                Some(last) if last.0 == b => last.1 += k,
-                _ => merged.push((b, k)),
+        let mut merged = Self::merge(&mut p.factors);
+        p.changed |= merged.len() < collected;
+        // Powers of `sqrt(x)` are summed before they are read: `sqrt(x)^(2k)`
+        // is `x^k`, and an odd power absorbs the powers of `x` beside it,
+        // `x^a sqrt(x)^k = sqrt(x)^(k + 2a)`, so that `3 y x / sqrt(x)` and
+        // `2 y sqrt(x)` are one monomial (the derivatives of `r^n` with
+        // `r = sqrt(x)` come in both spellings).
+        if merged
+            .iter()
+            .any(|&(b, k)| k % 2 == 0 && self.sqrt_of(b).is_some())
+        {
+            p.changed = true;
+            for (b, k) in std::mem::take(&mut merged) {
+                match self.sqrt_of(b) {
+                    Some(x) if k % 2 == 0 => {
+                        if !self.collect(x, k / 2, &mut p) {
+                            return None;
+                        }
+                    }
+                    _ => p.factors.push((b, k)),
+                }
+            }
+            p.collected = p.collected.max(p.factors.len());
+            merged = Self::merge(&mut p.factors);
+        }
+        let odd_roots: Vec<(usize, ExprId)> = merged
+            .iter()
+            .enumerate()
+            .filter_map(|(i, &(b, _))| Some((i, self.sqrt_of(b)?)))
+            .collect();
+        for (i, x) in odd_roots {
+            if let Some(j) = merged.iter().position(|f| f.0 == x && f.1 != 0) {
+                let a = merged[j].1;
+                merged[i].1 += 2 * a;
+                merged[j].1 = 0;
+                p.changed = true;
             }
         }
         merged.retain(|f| f.1 != 0);
-        p.changed |= merged.len() < collected;
         if merged.iter().any(|f| f.1.abs() > MAX_EXP) {
             return None;
         }
@@ -438,6 +464,29 @@ impl Graph {
             }
         }
         Some(p)
+    }
+
+    /// `factors` sorted by base, equal bases merged, zero exponents dropped
+    /// (drains `factors`).
+    fn merge(factors: &mut Vec<(ExprId, i64)>) -> Vec<(ExprId, i64)> {
+        factors.sort_by_key(|f| f.0);
+        let mut merged: Vec<(ExprId, i64)> = Vec::with_capacity(factors.len());
+        for (b, k) in factors.drain(..) {
+            match merged.last_mut() {
+                Some(last) if last.0 == b => last.1 += k,
+                _ => merged.push((b, k)),
+            }
+        }
+        merged.retain(|f| f.1 != 0);
+        merged
+    }
+
+    /// `x` when `e` is `sqrt(x)`.
+    fn sqrt_of(&self, e: ExprId) -> Option<ExprId> {
+        match self.node(e) {
+            Node::Call(Func::Sqrt, x) => Some(x),
+            _ => None,
+        }
     }
 
     /// Product of `base^exp` for the given (positive) exponents, left to right.

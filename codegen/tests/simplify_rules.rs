@@ -317,6 +317,48 @@ fn integer_power_rules() {
         let want = r.powi(r.x, 2);
         (r.powi(s, 4), want)
     });
+    rule("x / sqrt(x) = sqrt(x) (extends the domain to x = 0)", |r| {
+        let s = r.call(Func::Sqrt, r.x);
+        (r.bin(Op2::Div, r.x, s), s)
+    });
+    rule("x^2 / sqrt(x) = sqrt(x)^3", |r| {
+        let s = r.call(Func::Sqrt, r.x);
+        let x2 = r.powi(r.x, 2);
+        let want = r.powi(s, 3);
+        (r.bin(Op2::Div, x2, s), want)
+    });
+    rule("sqrt(x) / x^2 = 1 / sqrt(x)^3", |r| {
+        let s = r.call(Func::Sqrt, r.x);
+        let x2 = r.powi(r.x, 2);
+        let (one, s3) = (r.c(1.0), r.powi(s, 3));
+        let want = r.bin(Op2::Div, one, s3);
+        (r.bin(Op2::Div, s, x2), want)
+    });
+    rule(
+        "sqrt(x)^2 sqrt(x)^-1 = sqrt(x) (the powers are summed first)",
+        |r| {
+            let s = r.call(Func::Sqrt, r.x);
+            let s2 = r.powi(s, 2);
+            let one = r.c(1.0);
+            let inv = r.bin(Op2::Div, one, s);
+            (r.bin(Op2::Mul, s2, inv), s)
+        },
+    );
+    // The derivative of `y r^3` with `r = sqrt(x)` in its two spellings.
+    rule("2 y sqrt(x)^3 + 3 y x^2 / sqrt(x) = 5 y sqrt(x)^3", |r| {
+        let s = r.call(Func::Sqrt, r.x);
+        let s3 = r.powi(s, 3);
+        let (two, three, five) = (r.c(2.0), r.c(3.0), r.c(5.0));
+        let ys3 = r.bin(Op2::Mul, r.y, s3);
+        let a = r.bin(Op2::Mul, two, ys3);
+        let x2 = r.powi(r.x, 2);
+        let q = r.bin(Op2::Div, x2, s);
+        let yq = r.bin(Op2::Mul, r.y, q);
+        let b = r.bin(Op2::Mul, three, yq);
+        let five_y = r.bin(Op2::Mul, five, r.y);
+        let want = r.bin(Op2::Mul, five_y, s3);
+        (r.bin(Op2::Add, a, b), want)
+    });
     rule("|x|^2", |r| {
         let a = r.call(Func::Abs, r.x);
         let want = r.powi(r.x, 2);
