@@ -121,3 +121,14 @@ pub(crate) fn mul_add<T: Lane, const FUSED: bool>(a: T, b: T, c: T) -> T {
         a * b + c
     }
 }
+
+/// Keeps the loop it is called in from being vectorized (an empty `asm!`
+/// statement cannot be widened); emits no instruction.
+#[inline(always)]
+pub(crate) fn scalar_barrier() {
+    #[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
+    // SAFETY: an empty asm block has no effect.
+    unsafe {
+        std::arch::asm!("", options(nomem, nostack, preserves_flags));
+    }
+}

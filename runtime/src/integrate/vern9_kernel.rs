@@ -47,8 +47,7 @@ fn stage_input<T: Lane, const S: usize, const FUSED: bool>(
     assert!(k.len() >= S * n && out.len() >= n && y.len() >= n);
     let last = (0..S).rev().find(|&j| row[j] != 0.0).unwrap_or(0);
     let h_last = h * row[last];
-    for i in 0..n {
-        T::per_component();
+    let older = |i: usize| {
         let mut acc = T::splat(0.0);
         for (j, &a) in row.iter().enumerate().take(last) {
             if a != 0.0 {
@@ -57,9 +56,31 @@ fn stage_input<T: Lane, const S: usize, const FUSED: bool>(
                 acc = mul_add::<T, FUSED>(kj, T::splat(a), acc);
             }
         }
-        // SAFETY: last < S and i < n (asserted above).
-        let k_last = unsafe { *k.get_unchecked(last * n + i) };
-        out[i] = mul_add::<T, FUSED>(h_last, k_last, mul_add::<T, FUSED>(h, acc, y[i]));
+        mul_add::<T, FUSED>(h, acc, y[i])
+    };
+    // SAFETY: last < S and i < n (asserted above).
+    let k_last = |i: usize| unsafe { *k.get_unchecked(last * n + i) };
+    if T::LANES == 1 {
+        // One trajectory: the older stages' sums run over the components in
+        // vectors, but `k_last` was stored one component at a time by the
+        // right-hand side just before, and a vector load of several such
+        // stores waits until they are written to the cache (there is no
+        // store forwarding from several stores to one load). It is added
+        // in a second pass, one component at a time: 2.6 % less time for
+        // Bryson-Ho at rtol 1e-12 (BENCHMARKS.md). Same operations, same
+        // results.
+        for i in 0..n {
+            out[i] = older(i);
+        }
+        for i in 0..n {
+            super::lane::scalar_barrier();
+            out[i] = mul_add::<T, FUSED>(h_last, k_last(i), out[i]);
+        }
+    } else {
+        for i in 0..n {
+            T::per_component();
+            out[i] = mul_add::<T, FUSED>(h_last, k_last(i), older(i));
+        }
     }
 }
 
