@@ -98,6 +98,16 @@ fn time<T>(budget: Duration, mut f: impl FnMut() -> T) -> (Secs, Secs) {
     (Secs(samples[samples.len() / 2]), Secs(samples[0]))
 }
 
+/// A tolerance as written in the grids: `1e-12`, `1.26e-12`.
+fn tol_str(tol: f64) -> String {
+    let short = format!("{tol:.0e}");
+    if short.parse::<f64>() == Ok(tol) {
+        short
+    } else {
+        format!("{tol:.2e}")
+    }
+}
+
 fn fmt(d: Secs) -> String {
     let s = d.as_secs_f64();
     if s < 1e-6 {
@@ -394,9 +404,12 @@ fn main() {
         println!("| method | rtol = atol | steps (rejected) | time median (min) | err x(tf) |");
         println!("|---|---|---|---|---|");
         let mut rows_1a = Vec::new();
+        // Between 1e-12 and 2e-12 in steps of 10^(1/10): the error at a
+        // given tolerance is not monotone step by step (1.26e-12 can end
+        // closer than 1e-12), and the row compares at equal error.
         let tols = [
-            1e-8, 1e-10, 1e-11, 1e-12, 5e-13, 2e-13, 1e-13, 5e-14, 2e-14, 1e-14, 5e-15, 2e-15,
-            1e-15, 5e-16, 2e-16,
+            1e-8, 1e-10, 1e-11, 5e-12, 2e-12, 1.58e-12, 1.26e-12, 1e-12, 5e-13, 2e-13, 1e-13,
+            5e-14, 2e-14, 1e-14, 5e-15, 2e-15, 1e-15, 5e-16, 2e-16,
         ];
         let beta: f64 = std::env::var("COSTATE_PEERS_BETA")
             .ok()
@@ -444,7 +457,8 @@ fn main() {
                         });
                         let err = err_ref(&y);
                         println!(
-                            "| {name} | {tol:.0e} | {} ({}) | {} ({}) | {err:.1e} |",
+                            "| {name} | {} | {} ({}) | {} ({}) | {err:.1e} |",
+                            tol_str(tol),
                             out.stats.accepted,
                             out.stats.rejected,
                             fmt(med),
@@ -453,7 +467,7 @@ fn main() {
                         rows_1a.push((config, tol, med, err));
                     }
                     Err(e) => {
-                        println!("| {name} | {tol:.0e} | fails: {e} | | |")
+                        println!("| {name} | {} | fails: {e} | | |", tol_str(tol))
                     }
                 }
             }
@@ -468,8 +482,9 @@ fn main() {
                     .min_by(|a, b| a.2 .0.total_cmp(&b.2 .0))
                 {
                     Some((_, tol, med, err)) => println!(
-                        "\nat err <= {target:.1e}, {}: rtol {tol:.0e}, {} (err {err:.1e})",
+                        "\nat err <= {target:.1e}, {}: rtol {}, {} (err {err:.1e})",
                         label(config),
+                        tol_str(*tol),
                         fmt(*med)
                     ),
                     None => println!("\nat err <= {target:.1e}, {}: not reached", label(config)),
