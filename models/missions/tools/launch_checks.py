@@ -238,8 +238,14 @@ def extremals():
                       ["--max-iterations", "80"])
             if s.get("converged") and round(s["figures"]["tf"], 3) not in seen:
                 seen.add(round(s["figures"]["tf"], 3))
-                print(f"{m}: tf {s['figures']['tf']:.4f} s, jump at t2 {math.degrees(s['figures']['theta0']):.2f} deg,"
-                      f" from psi {psi}, beta {beta}", flush=True)
+                F = s["figures"]
+                # The interplanetary targets (S . h = 0, S . e = -1) hold for the incoming
+                # asymptote too: print the outgoing one's direction, which must be the target.
+                where = (f"outgoing asymptote declination {F['asymptote_declination']:.2f} deg,"
+                         f" right ascension {F['asymptote_right_ascension'] % 360:.2f} deg"
+                         if "asymptote_declination" in F else f"altitude {F['altitude_km']:.1f} km")
+                print(f"{m}: tf {F['tf']:.4f} s, jump at t2 {math.degrees(F['theta0']):.2f} deg, {where},"
+                      f" from psi {psi}, beta {beta}, psi_dot {psid}, beta_dot {betad}, lam_dot {lamd}", flush=True)
 
 
 {"table": table, "lofted": lofted, "extremals": extremals}[MODE]()

@@ -35,6 +35,9 @@ impl<T, F: FnMut(T, &[T], &mut [T])> Eval<T> for F {
 /// from `k_last` to the next evaluation is one multiplication and one
 /// addition instead of two of each (Bryson-Ho, Vern9 at 1e-12: 3 % less
 /// time, BENCHMARKS.md).
+// Index loops: written with iterators over `out` the step took 4 % longer
+// (the passes no longer compiled to the same code).
+#[allow(clippy::needless_range_loop)]
 #[inline(always)]
 fn stage_input<T: Lane, const S: usize, const FUSED: bool>(
     out: &mut [T],
