@@ -1126,6 +1126,7 @@ pub(crate) fn build(b: &mut Builder<'_>) -> Option<Plan> {
                 at,
                 f: b.point_fn(&mut sf, lf, e, false, &all_params[arc_i]),
                 unit: f.unit.clone(),
+                require: f.require.clone(),
             }),
             Err(e) => b.fail(e),
         }

@@ -80,6 +80,8 @@ pub struct FigurePlan {
     pub at: Point,
     pub f: PointFn,
     pub unit: String,
+    /// The message when the figure must be positive at the solution.
+    pub require: Option<String>,
 }
 
 /// The objective `Phi` at the end of the last arc, signed so that larger is

@@ -333,6 +333,15 @@ impl Mission {
             };
             let v = f.f.value(b.t, &b.y, z, &extra_at(i, b.t, &b.y));
             outcome.figures.push((f.name.clone(), v));
+            if let Some(message) = &f.require {
+                if outcome.converged && (v.is_nan() || v <= 0.0) {
+                    outcome.converged = false;
+                    outcome.error = Some(format!(
+                        "{message} (figure {} = {v}, must be positive)",
+                        f.name
+                    ));
+                }
+            }
         }
         let first = &traj.arcs[0].start;
         outcome

@@ -252,6 +252,13 @@ pub struct FigureSpec {
     pub unit: String,
     #[serde(default)]
     pub doc: String,
+    /// When given, the figure must be positive at the solution, and a solve
+    /// where it is not reports no convergence, with this message: for a root
+    /// of the conditions that is not the one wanted (the incoming asymptote
+    /// of a hyperbola satisfies the same asymptote conditions as the
+    /// outgoing one).
+    #[serde(default)]
+    pub require: Option<String>,
 }
 
 /// The trajectory table.

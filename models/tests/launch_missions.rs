@@ -430,3 +430,35 @@ fn a_lofted_start_reproduces_the_sun_synchronous_regular_arc_and_payload_loss() 
     let loss = unlimited - fig("payload");
     assert!((loss - 20.0).abs() < 0.25 * 20.0, "loss {loss} kg");
 }
+
+#[test]
+fn a_solution_with_the_incoming_asymptote_on_the_target_is_refused() {
+    // The asymptote targets, S . h = 0 and S . e = -1, hold for both asymptotes of a
+    // hyperbola. From these guesses Newton meets them with the incoming one (tf 721.55 s,
+    // docs/launch.md); the figure `asymptote_outgoing` (sin of the target's true anomaly)
+    // is then negative, and its requirement turns the root into a failed solve.
+    let mut m = load("interplanetary-unlimited").unwrap();
+    let shipped = m.solve().unwrap().0;
+    assert!(shipped.converged, "{:?}", shipped.error);
+    assert!(shipped.figure("asymptote_outgoing").unwrap() > 0.3);
+    for (name, x) in [
+        ("psi", 0.8),
+        ("beta", 0.3),
+        ("psi_dot", 0.0),
+        ("beta_dot", -0.002),
+        ("lam_dot", -0.0025),
+        ("lam0", 20.0),
+    ] {
+        m.set(name, x).unwrap();
+    }
+    let (o, _) = m.solve().unwrap();
+    assert!(!o.converged);
+    assert!(
+        o.residual_norm < 1e-10,
+        "a root of the conditions: {}",
+        o.residual_norm
+    );
+    assert!(o.figure("asymptote_outgoing").unwrap() < -0.3);
+    let msg = o.error.unwrap_or_default();
+    assert!(msg.contains("incoming asymptote"), "{msg}");
+}

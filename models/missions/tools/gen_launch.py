@@ -202,6 +202,9 @@ def gen(M, limited, sun):
         sv = f"(-{e}/dot({e}, {e}) + sqrt(dot({e}, {e}) - 1)/dot({e}, {e})*cross(cross(r, v), {e})/norm(cross(r, v)))"
         w(f'  {{ name = "asymptote_declination", expr = "asin({sv}[2])*180/pi_", unit = "deg" }},')
         w(f'  {{ name = "asymptote_right_ascension", expr = "atan2({sv}[1], {sv}[0])*180/pi_", unit = "deg", doc = "east of the launch meridian at lift-off" }},')
+        # The targets hold for the incoming asymptote too; the solution must be the outgoing
+        # one, at the true anomaly +nu_inf, where s_t . (h-hat x e-hat) = sin(nu_inf) > 0.
+        w(f'  {{ name = "asymptote_outgoing", expr = "dot({st}, cross(unit(cross(r, v)), unit({e})))", doc = "sine of the target direction\'s true anomaly: positive when the target is the outgoing asymptote", require = "the target direction is the incoming asymptote of this hyperbola, not the outgoing one" }},')
         w(f'  {{ name = "perigee_altitude", expr = "dot(cross(r, v), cross(r, v))/(gm*(1 + norm({e}))) - r_earth", unit = "km" }},')
     w('  { name = "payload", expr = "payload + mdot_cent*(t_dep - t)", unit = "kg", doc = "the payload setting plus the Centaur propellant left at injection" },')
     w('  { name = "centaur_burnout_mass", expr = "centaur_burnout_mass", unit = "kg" },')
