@@ -154,3 +154,27 @@ fn grad_is_the_exact_derivative_with_respect_to_a_variable() {
         assert!(e.contains(why), "{bad}: {e}");
     }
 }
+
+#[test]
+fn a_figure_with_a_requirement_refuses_a_solution_where_it_is_not_positive() {
+    // The double integrator switches at t1 = 1: `t - 1.5` at the switch is negative
+    // there, `t - 0.5` positive. The solve itself converges in both cases.
+    let holds = edited(
+        "  { name = \"t1\", expr = \"t\", at = \"accelerate\" },",
+        "  { name = \"t1\", expr = \"t\", at = \"accelerate\" },\n  { name = \"late\", expr = \"t - 0.5\", at = \"accelerate\", require = \"switch too early\" },",
+    );
+    let m = Mission::from_toml("holds.toml", &holds).unwrap();
+    assert!((figure(&m, "late") - 0.5).abs() < 1e-9);
+    let fails = holds.replacen("t - 0.5", "t - 1.5", 1);
+    let m = Mission::from_toml("fails.toml", &fails).unwrap();
+    let (o, _) = m.solve().unwrap();
+    assert!(!o.converged);
+    assert!(o.residual_norm < 1e-10, "{}", o.residual_norm);
+    assert!((o.figure("late").unwrap() + 0.5).abs() < 1e-9);
+    let msg = o.error.unwrap_or_default();
+    assert!(
+        msg.starts_with("switch too early (figure late = -0.4999"),
+        "{msg}"
+    );
+    assert!(msg.ends_with("must be positive)"), "{msg}");
+}
