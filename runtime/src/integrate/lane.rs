@@ -73,13 +73,7 @@ impl Lane for F64x4 {
     const LANES: usize = 4;
     #[inline(always)]
     fn per_component() {
-        // An empty asm statement cannot be widened by the vectorizer; it
-        // emits no instruction.
-        #[cfg(any(target_arch = "x86_64", target_arch = "aarch64"))]
-        // SAFETY: an empty asm block has no effect.
-        unsafe {
-            std::arch::asm!("", options(nomem, nostack, preserves_flags));
-        }
+        scalar_barrier();
     }
     #[inline(always)]
     fn splat(v: f64) -> Self {
