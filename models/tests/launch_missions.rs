@@ -51,29 +51,32 @@ const PHASE4: usize = 7;
 struct Expect {
     name: &'static str,
     payload: f64,
-    /// Bounds on t3 - t2 (paper: 34 s sun-synchronous, 17 s interplanetary; ours: 12.0 s and
-    /// 33.2 s, with the attitude jump at t2 of the unlimited twin, 18 deg and 49 deg, which
-    /// the sheet's start state sets for the sun-synchronous mission and the target geometry
-    /// for the interplanetary one, docs/launch.md; the lofted-start test below gives the
-    /// paper's sun-synchronous figures).
+    /// Bounds on t3 - t2. Sun-synchronous: the paper's 34 s (table I: 33.96 s) to 10 %; ours
+    /// 32.7 s. Interplanetary: the paper's 17 s is not reproduced (ours 33.2 s, with the
+    /// unlimited twin's attitude jump at t2, 49 deg against about 27 deg, which no figure of
+    /// the data sheet moves; docs/launch.md), so only "tens of seconds".
     regular: (f64, f64),
-    /// Upper bound on the rate-limit payload loss (paper: 20 kg and about 2 kg; ours:
-    /// 1.7 kg and 16.6 kg, again with the attitude jumps).
-    loss: f64,
+    /// Bounds on the rate-limit payload loss. Sun-synchronous: the paper's 20 kg to 25 %
+    /// (ours 23.3 kg); interplanetary: positive (paper about 2 kg, ours 16.6 kg).
+    loss: (f64, f64),
+    /// Table I's t3 and a tolerance, where it is reproduced.
+    t3: Option<(f64, f64)>,
 }
 
 const MISSIONS: [Expect; 2] = [
     Expect {
         name: "sun-synchronous",
         payload: 800.0,
-        regular: (10.0, 60.0),
-        loss: 40.0,
+        regular: (0.9 * 33.96, 1.1 * 33.96),
+        loss: (0.75 * 20.0, 1.25 * 20.0),
+        t3: Some((301.76, 3.0)),
     },
     Expect {
         name: "interplanetary",
         payload: 227.0,
         regular: (10.0, 60.0),
-        loss: 40.0,
+        loss: (0.0, 40.0),
+        t3: None,
     },
 ];
 
@@ -111,8 +114,12 @@ fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure(
             t3 - t2
         );
         assert!((fig("regular_arc_duration") - (t3 - t2)).abs() < 1e-12);
-        // The calibration: the shipped centaur_burnout_mass makes the rate-limited
-        // solution inject the paper's payload at depletion, tf = t_dep (table I's tf).
+        if let Some((paper, tol)) = e.t3 {
+            assert!((t3 - paper).abs() < tol, "{}: t3 = {t3}", e.name);
+        }
+        // The calibration (the sun-synchronous start state's pitch-over, the interplanetary
+        // centaur_burnout_mass) makes the rate-limited solution inject the paper's payload at
+        // depletion, tf = t_dep (table I's tf).
         assert!(
             (tf - setting(&m, "t_dep")).abs() < 1e-5,
             "{}: tf = {tf}",
@@ -131,7 +138,11 @@ fn both_missions_converge_from_appendix_c_guesses_with_the_papers_arc_structure(
         }
         // The unlimited twin carries more: the rate-limit payload loss is positive.
         let loss = fig("payload_unlimited") - fig("payload");
-        assert!(loss > 0.0 && loss < e.loss, "{}: loss {loss} kg", e.name);
+        assert!(
+            loss > e.loss.0 && loss < e.loss.1,
+            "{}: loss {loss} kg",
+            e.name
+        );
     }
 }
 
@@ -360,43 +371,33 @@ fn costate_solve_prints_the_contract_object_and_writes_the_plots() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The separate calibration of docs/launch.md ("A lofted start state"): the shipped
-/// sun-synchronous mission with the data sheet's Centaur burnout mass (1800 kg, not the
-/// calibrated 936.40 kg) and the start state's inertial flight-path angle raised by
-/// `LOFT_DEG` in its own plane (|r|, |v| and the plane kept), the one calibrated figure:
-/// the rate-limited solution then injects 800 kg at depletion, tf = t_dep.
-/// `python3 models/missions/tools/launch_checks.py lofted` finds it by continuation.
-const LOFT_DEG: f64 = 21.045374579;
-
+/// The first design, kept as the contrast of docs/launch.md: the data sheet's start
+/// state (its pitch-over 3.5 deg) with the Centaur burnout mass calibrated instead of the
+/// pitch-over (936.40 kg, 48 % below the sheet's 1800 kg) also injects 800 kg at depletion,
+/// but with the paper's arc structure at a third of its length: a 12 s regular arc and a
+/// 1.7 kg loss against 34 s and 20 kg. The start state's lofting sets the attitude jump at
+/// t2, hence both.
 #[test]
-fn a_lofted_start_reproduces_the_sun_synchronous_regular_arc_and_payload_loss() {
+fn the_sheets_start_state_with_a_calibrated_burnout_mass_gives_a_short_regular_arc() {
     let mut m = load("sun-synchronous").unwrap();
-    let r = [setting(&m, "r0x"), setting(&m, "r0y"), setting(&m, "r0z")];
-    let v = [setting(&m, "v0x"), setting(&m, "v0y"), setting(&m, "v0z")];
-    let rh = r.map(|x| x / norm(&r));
-    let h = cross(&r, &v);
-    let hh = h.map(|x| x / norm(&h));
-    let th = cross(&hh, &rh);
-    let gamma = (dot(&r, &v) / (norm(&r) * norm(&v))).asin() + LOFT_DEG.to_radians();
-    let v1: Vec<f64> = (0..3)
-        .map(|i| norm(&v) * (gamma.sin() * rh[i] + gamma.cos() * th[i]))
-        .collect();
-    for (name, x) in ["v0x", "v0y", "v0z"].iter().zip(&v1) {
-        m.set(name, *x).unwrap();
-    }
-    m.set("centaur_burnout_mass", 1800.0).unwrap();
-    // Guesses: the lofted solution's unknowns to two digits (the shipped ones are the
-    // sheet-state solution's, 40 % off in lam0 and a factor 2.7 in beta).
     for (name, x) in [
-        ("psi", 1.51),
-        ("psi_dot", -0.0017),
-        ("beta", -0.61),
-        ("beta_dot", -0.0015),
-        ("lam_dot", -0.0018),
-        ("lam0", 26.0),
-        ("t1", 267.7),
-        ("sigma_mag", -2.2),
-        ("t3", 300.0),
+        ("r0x", 5679.788),
+        ("r0y", 143.492),
+        ("r0z", 3050.539),
+        ("v0x", 1.3720),
+        ("v0y", 2.5696),
+        ("v0z", -0.0569),
+        ("centaur_burnout_mass", 936.3979909828258),
+        // That state's appendix-C guesses (its unlimited twin's attitude, (C9), (C11)).
+        ("psi", 1.4348258045090025),
+        ("psi_dot", 0.00024938888394937704),
+        ("beta", -0.22738975255417646),
+        ("beta_dot", -0.0005743574821446059),
+        ("lam_dot", -0.002211870437),
+        ("lam0", 36.915753896419645),
+        ("t1", 266.6588906),
+        ("sigma_mag", -0.4305086243),
+        ("t3", 279.2110939),
     ] {
         m.set(name, x).unwrap();
     }
@@ -405,30 +406,17 @@ fn a_lofted_start_reproduces_the_sun_synchronous_regular_arc_and_payload_loss() 
     assert!(o.converged, "{:?}", o.error);
     assert!(o.residual_norm < 1e-10, "residual {}", o.residual_norm);
     let fig = |n: &str| o.figure(n).unwrap_or_else(|| panic!("figure {n}"));
-    // The calibration: the sheet's vehicle injects the paper's 800 kg at depletion.
     assert!(
         (fig("tf") - setting(&m, "t_dep")).abs() < 1e-4,
         "tf {}",
         fig("tf")
     );
     assert!((fig("payload") - 800.0).abs() < 1e-3);
-    // Table I and the text: t3 = 301.76 s, 34 s at the rate limit, 820 kg without it
-    // (20 kg loss), t2 - t1 = 0.07 s. Ours: 300.12 s, 32.3 s, 822.3 kg (22.3 kg), 0.13 s.
     let (t1, t2, t3) = (fig("t1"), fig("t2"), fig("t3"));
-    assert!((t3 - 301.76).abs() < 3.0, "t3 = {t3}");
-    assert!(
-        (t3 - t2 - 33.96).abs() < 0.1 * 33.96,
-        "t3 - t2 = {}",
-        t3 - t2
-    );
-    assert!(t2 - t1 > 0.0 && t2 - t1 < 0.5, "t2 - t1 = {}", t2 - t1);
-    let unlimited = fig("payload_unlimited");
-    assert!(
-        (unlimited - 820.0).abs() < 5.0,
-        "payload_unlimited {unlimited}"
-    );
-    let loss = unlimited - fig("payload");
-    assert!((loss - 20.0).abs() < 0.25 * 20.0, "loss {loss} kg");
+    assert!(t2 - t1 > 0.0 && t2 - t1 < 0.1, "t2 - t1 = {}", t2 - t1);
+    assert!(t3 - t2 > 10.0 && t3 - t2 < 14.0, "t3 - t2 = {}", t3 - t2);
+    let loss = fig("payload_unlimited") - fig("payload");
+    assert!(loss > 1.0 && loss < 3.0, "loss {loss} kg");
 }
 
 #[test]

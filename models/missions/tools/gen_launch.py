@@ -63,17 +63,24 @@ the unlimited twin's solution ({origin}); lam_dot from the corrected (C9) with l
 t3 = t2 + acos(lambda-hat . f)_t2 / omega_m, t1 = t2 - (t3 - t2)/10, sigma_mag from (C11), with
 the sign that turns f toward lambda-hat (on the -n side), all at the mission's omega_m = 1.6 deg/s."""
 
+# Sun-synchronous: the sheet's burnout mass (1800 kg) and the start state flown by the
+# rebuilt booster ascent (ascent.py) at the pitch-over calibrated so that the rate-limited
+# solution injects 800 kg at depletion (`launch_checks.py pitchover-calibrated`). The sheet's
+# state (its pitch-over 3.5 deg) with the burnout mass calibrated instead (936.40 kg) gives a
+# 12 s regular arc and a 1.7 kg loss against the paper's 34 s and 20 kg (docs/launch.md).
 SUN = dict(name="sun-synchronous", t0=156.00, t_seco=252.80, t_dep=706.54, t2=267.80, payload=800.0,
-           bo=936.3979909828258, c9=True, w_guess=1.6,
-           psi=1.4348258045090025, psid=0.00024938888394937704, beta=-0.22738975255417646, betad=-0.0005743574821446059,
-           lam0=36.915753896419645, lamdot_unl=-0.0025271140271036652, theta0=0.31865785602063207, a_t2=0.00878926863244611, lam_t2=27.169727098245193,
-           origin="continuation of the unlimited twin in the inclination from 31.5 deg (the plane of the start state) to 99.9 deg, then the calibrated burnout mass")
+           bo=1800.0, c9=True, w_guess=1.6, pitchover=1.0898944966569561,
+           r0=[5696.747484888672, 98.29640178639134, 3076.437874263045],
+           v0=[1.9860029566368949, 1.4031828451099253, 0.7071506022987714],
+           psi=1.5362113983639383, psid=-0.0025951340386970176, beta=-0.593654354401334, betad=-0.0014832108480540174,
+           lam0=27.210395477186104, lamdot_unl=-0.0018459614529777876, theta0=0.7974839526215965, a_t2=0.008316241593296332, lam_t2=22.313690518688276,
+           origin="continuation of the unlimited twin in the inclination from 31.5 deg (the plane of the start state) to 99.9 deg, then in the start state along the flown pitch-over family")
 INT = dict(name="interplanetary", t0=155.27, t_seco=256.32, t_dep=710.06, t2=405.86, payload=227.0,
-           bo=1272.2407546385818, c9=True, w_guess=1.6,
+           bo=1272.2407546385818, c9=True, w_guess=1.6, pitchover=None,
+           r0=[5679.788, 143.492, 3050.539], v0=[1.3720, 2.5696, -0.0569],
            psi=0.12160436950376594, psid=0.00023315265743062996, beta=-0.37874052923407364, betad=-0.00038596112420481704,
            lam0=9.841631938252998, lamdot_unl=-0.0005103117878249739, theta0=0.8630220865531009, a_t2=0.012330634996970265, lam_t2=9.489848797453153,
            origin="continuation of the unlimited twin with the asymptote free (declination -26.9 deg, right ascension 186.2 deg), then the right ascension to 190.5 deg with the declination free, then the declination to -45 deg, then the calibrated burnout mass")
-R0 = [5679.788, 143.492, 3050.539]; V0 = [1.3720, 2.5696, -0.0569]
 NV = [-0.453375366847768, 0.3090169943749473, 0.8360378423989703]
 
 def m_c(t): return f"(centaur_burnout_mass + payload + mdot_cent*(t_dep - {t}))"
@@ -137,7 +144,7 @@ def gen(M, limited, sun):
     # (C9) corrected (see c9 above). For the interplanetary mission it gives +2.5e-4 1/s
     # against the solution's -5.6e-4 (the planar arc lasts 250 s there, and (C9) assumes the
     # (C7) vector constant from t0); Newton still converges from it (55 iterations).
-    lamdot = c9(R0, V0, a0, M["psi"], M["psid"], M["beta"], M["betad"], y) if (limited and M["c9"]) else M["lamdot_unl"]
+    lamdot = c9(M["r0"], M["v0"], a0, M["psi"], M["psid"], M["beta"], M["betad"], y) if (limited and M["c9"]) else M["lamdot_unl"]
     lamdoc = "from the corrected (C9)" if (limited and M["c9"]) else "the unconstrained optimum's value (docs/launch.md)"
     t2 = M["t2"]; w_m = M["w_guess"]*pi/180   # the rate the appendix-C t3 and sigma guesses are for
     t3g = t2 + M["theta0"]/w_m                       # appendix C, t3 guess
@@ -214,6 +221,13 @@ def gen(M, limited, sun):
     w(']')
     w('')
     w('[settings]')
+    if M["pitchover"] is None:
+        START = "r(t0), sheet 4.3 (its pitch-over 3.5 deg) [E]"
+        BURNOUT = "CALIBRATED per mission (sheet 9); sheet value 1800 [E]"
+    else:
+        START = (f"r(t0) flown by models/missions/tools/ascent.py at the pitch-over {M['pitchover']:.4f} deg "
+                 "(sheet convention), CALIBRATED: 800 kg at depletion [E]")
+        BURNOUT = "the sheet's value [E] (sheet 3); the pitch-over is the calibrated figure"
     S = [
         ("gm", 398603.2, "km^3/s^2", "3.986032e14 m^3/s^2, the 1960s JPL value [R] (sheet 4.2)"),
         ("r_earth", 6378.165, "km", "equatorial radius, Fischer 1960 / JPL [R] (sheet 4.2)"),
@@ -227,7 +241,7 @@ def gen(M, limited, sun):
         ("m_atlas_jett", 3720.0, "kg", "Atlas stage jettisoned at SECO [V, later era; E] (sheet 2.2)"),
         ("F_cent", 133446.6, "N", "2 x RL10A-3-3, 2 x 15000 lbf [V/D] (sheet 3)"),
         ("mdot_cent", 30.648, "kg/s", "Isp 444 s [V/D] (sheet 3)"),
-        ("centaur_burnout_mass", M["bo"], "kg", "CALIBRATED per mission (sheet 9); sheet value 1800 [E]"),
+        ("centaur_burnout_mass", M["bo"], "kg", BURNOUT),
         ("payload", M["payload"], "kg", "the paper's payload [V]"),
         ("t0", M["t0"], "s", "start of the variational phase, table I [V]"),
         ("t_panels", M["t0"] + 30, "s", "panel jettison, t0 + 30 s [R] (sheet 2.2)"),
@@ -237,8 +251,8 @@ def gen(M, limited, sun):
         ("t_dep", M["t_dep"], "s", "Centaur propellant depletion = the paper's tf, table I [V]"),
         ("t2", M["t2"], "s", "release of the planar constraint, table I [V]"),
         ("omega_max", 1.6*pi/180, "rad/s", "1.6 deg/s attitude-rate limit [V]"),
-        ("r0x", R0[0], "km", "r(t0), sheet 4.3 [E]"), ("r0y", R0[1], "km", "r(t0) [E]"), ("r0z", R0[2], "km", "r(t0) [E]"),
-        ("v0x", V0[0], "km/s", "v(t0), sheet 4.3 [E]"), ("v0y", V0[1], "km/s", "v(t0) [E]"), ("v0z", V0[2], "km/s", "v(t0) [E]"),
+        ("r0x", M["r0"][0], "km", START), ("r0y", M["r0"][1], "km", "r(t0) [E]"), ("r0z", M["r0"][2], "km", "r(t0) [E]"),
+        ("v0x", M["v0"][0], "km/s", START.replace("r(t0)", "v(t0)")), ("v0y", M["v0"][1], "km/s", "v(t0) [E]"), ("v0z", M["v0"][2], "km/s", "v(t0) [E]"),
         ("lon_site", -80.542194, "deg", "LC-36 longitude (east), for the IIP trace [V] (sheet 4.1)"),
         ("nx", NV[0], "", "n = unit(r_site x h_108) at lift-off, LC-36 28.4705556 N [V] (sheet 4.1, 4.3)"),
         ("ny", NV[1], "", "n"), ("nz", NV[2], "", "n"),

@@ -3,7 +3,7 @@
 # continuation from the shipped solution, with the Centaur burnout mass recalibrated
 # (tf = t_dep) at every point, so that the losses are the calibrated ones.
 #   cargo build --release -p costate-models --bin costate
-#   python3 models/missions/tools/launch_checks.py [table|lofted|extremals] [COSTATE_BINARY]
+#   python3 models/missions/tools/launch_checks.py [table|lofted|pitchover|pitchover-calibrated|extremals] [COSTATE_BINARY]
 # (default binary target/release/costate; with CARGO_TARGET_DIR set, pass the path).
 import itertools, json, math, subprocess, sys
 
@@ -64,6 +64,25 @@ def carry(sol, sets):
     return s
 
 
+# The sun-synchronous mission as first shipped: the sheet's 4.3 state (its pitch-over 3.5 deg),
+# the Centaur burnout mass calibrated instead of the pitch-over, and that state's appendix-C
+# guesses. The "table" and "lofted" rows start from it (the shipped file now starts from the
+# flown, calibrated pitch-over; docs/launch.md).
+SHEET_SUN = {"r0x": 5679.788, "r0y": 143.492, "r0z": 3050.539, "v0x": 1.3720, "v0y": 2.5696, "v0z": -0.0569,
+             "centaur_burnout_mass": 936.3979909828258, "psi": 1.4348258045090025,
+             "psi_dot": 0.00024938888394937704, "beta": -0.22738975255417646,
+             "beta_dot": -0.0005743574821446059, "lam_dot": -0.002211870437, "lam0": 36.915753896419645,
+             "t1": 266.6588906, "sigma_mag": -0.4305086243, "t3": 279.2110939}
+
+
+def start(m):
+    """The solved settings each row's continuation starts from."""
+    base = params(m)
+    if m == "sun-synchronous":
+        base.update(SHEET_SUN)
+    return carry(solve(m, base), base)
+
+
 def cont(m, cur, target, steps=4):
     """Continuation from the solved settings `cur` to `target`, linear, with step halving."""
     b0 = {k: cur[k] for k in target}
@@ -116,7 +135,7 @@ def row(case, m, sol, sets):
 
 
 def case(m, name, target, steps=4):
-    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    cur = start(m)
     sol, cur = cont(m, cur, target, steps)
     if sol is not None:
         sol, cur = calibrate(m, cur)
@@ -190,7 +209,7 @@ def lofted():
     m = "sun-synchronous"
     print("| mission | case | burnout (kg) | t3 (s) | t2 - t1 (s) | t3 - t2 (s) | loss (kg) | jump at t2 (deg) |")
     print("|---|---|---|---|---|---|---|---|")
-    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    cur = start(m)
     for dg in (5, 10, 15, 20, 25):
         sol, cur = cont(m, cur, rv(*perturb(dgam=dg)), 3)
         sol, cur = calibrate(m, cur)
@@ -218,7 +237,7 @@ def lofted():
         return lambda d: my + b * (d - mx)
     cols = [fit(i) for i in range(5)]
     r35, v35 = pitchover_state(3.5, T0[m])
-    base = params(m); s = solve(m, {}); cur = carry(s, base)
+    cur = start(m)
     for d in (3.0, 2.5, 2.0, 1.5, 1.0, 0.5):
         PITCHOVER[d] = tuple(f(d) for f in cols)
         r, v = pitchover_state(d, T0[m])
@@ -226,6 +245,72 @@ def lofted():
         sol, cur = calibrate(m, cur)
         h, vv, g = PITCHOVER[d][:3]
         row(f"pitch-over {d} deg extrapolated (h {h:.1f} km, v {vv:.3f} km/s, gamma {g:.1f} deg)", m, sol, cur)
+
+
+def pitchover():
+    """The start state flown by the rebuilt booster ascent (ascent.py) at each pitch-over
+    delta, the burnout mass calibrated at each: the largest calibrated burnout mass is the
+    largest payload, i.e. the optimal pitch-over, which TN D-5117 uses for both missions."""
+    import ascent
+    print("| mission | case | burnout (kg) | t3 (s) | t2 - t1 (s) | t3 - t2 (s) | loss (kg) | jump at t2 (deg) |")
+    print("|---|---|---|---|---|---|---|---|")
+    grid = {"sun-synchronous": (3.25, 3.0, 2.75, 2.5, 2.25, 2.0, 1.75, 1.5, 1.25, 1.0, 0.75, 0.5),
+            "interplanetary": (3.6, 3.7, 3.8, 3.9, 4.0, 3.25, 3.0, 2.5)}
+    for m in [a for a in sys.argv[3:] if a in grid] or grid:
+        # Shifted by the rebuild's offset at the sheet's 3.5 deg (0.05 km, 1 m/s), so
+        # that 3.5 deg is exactly the shipped state.
+        r35, v35 = (V(x) for x in ascent.state_at(3.5 + ascent.DELTA_SHEET_OFFSET, T0[m]))
+        cur = start(m)
+        for d in grid[m]:
+            if m == "interplanetary" and d == 3.25:
+                cur = start(m)
+            r, v = (V(x) for x in ascent.state_at(d + ascent.DELTA_SHEET_OFFSET, T0[m]))
+            h, vv, g = ascent.describe(r, v)
+            sol, cur2 = cont(m, cur, rv(r + (R0 - r35), v + (V0 - v35)), 3)
+            if sol is not None:
+                sol, cur2 = calibrate(m, cur2)
+            name = f"pitch-over {d} deg flown (h {h:.1f} km, v {vv:.3f} km/s, gamma {g:.1f} deg)"
+            if sol is None:
+                print(f"| {m} | {name} | no convergence on the continuation path | | | | | |", flush=True)
+                continue
+            cur = cur2
+            row(name, m, sol, cur)
+
+
+def pitchover_calibrated():
+    """Sun-synchronous: the sheet's burnout mass (1800 kg) kept and the pitch-over
+    calibrated instead (the sheet's first-named candidate), so that the rate-limited
+    solution injects 800 kg at depletion; prints the start state and both solutions."""
+    import ascent
+    m = "sun-synchronous"
+    r35, v35 = (V(x) for x in ascent.state_at(3.5 + ascent.DELTA_SHEET_OFFSET, T0[m]))
+    def start(d):
+        r, v = (V(x) for x in ascent.state_at(d + ascent.DELTA_SHEET_OFFSET, T0[m]))
+        return rv(r + (R0 - r35), v + (V0 - v35))
+    cur = start(m)
+    for d in (3.0, 2.5, 2.0, 1.5, 1.25):
+        sol, cur = cont(m, cur, start(d), 3)
+    sol, cur = cont(m, cur, start(1.05) | {"centaur_burnout_mass": 1800.0}, 4)
+    d0, f0, d1 = 1.05, sol["figures"]["tf"] - TDEP[m], 1.1
+    for _ in range(20):
+        t = dict(cur); t.update(start(d1))
+        s1 = solve(m, t)
+        if not s1.get("converged"):
+            print("no convergence at", d1); return
+        cur = carry(s1, t)
+        f1 = s1["figures"]["tf"] - TDEP[m]
+        if abs(f1) < 1e-7:
+            break
+        d0, f0, d1 = d1, f1, d1 - f1 * (d1 - d0) / (f1 - f0)
+    row(f"pitch-over {d1:.6f} deg calibrated, burnout 1800 kg (sheet)", m, s1, cur)
+    print("delta:", repr(d1))
+    print("start state:", {k: cur[k] for k in ("r0x", "r0y", "r0z", "v0x", "v0y", "v0z")})
+    print("unknowns:", {k: v for k, v in s1["unknowns"].items() if not k.startswith("nu_")})
+    print("figures:", s1["figures"])
+    u = {k: v for k, v in cur.items() if k not in ("t1", "t3", "sigma_mag", "turn_seed")}
+    tw = solve(m + "-unlimited", u)
+    print("twin unknowns:", {k: v for k, v in tw["unknowns"].items() if not k.startswith("nu_")})
+    print("twin figures:", tw["figures"])
 
 
 def extremals():
@@ -248,4 +333,4 @@ def extremals():
                       f" from psi {psi}, beta {beta}, psi_dot {psid}, beta_dot {betad}, lam_dot {lamd}", flush=True)
 
 
-{"table": table, "lofted": lofted, "extremals": extremals}[MODE]()
+{"table": table, "lofted": lofted, "pitchover": pitchover, "pitchover-calibrated": pitchover_calibrated, "extremals": extremals}[MODE]()
