@@ -68,7 +68,7 @@ def carry(sol, sets):
 # the Centaur burnout mass calibrated instead of the pitch-over, and that state's appendix-C
 # guesses. The "table" and "lofted" rows start from it (the shipped file now starts from the
 # flown, calibrated pitch-over; docs/launch.md).
-SHEET_SUN = {"r0x": 5679.788, "r0y": 143.492, "r0z": 3050.539, "v0x": 1.3720, "v0y": 2.5696, "v0z": -0.0569,
+SHEET_SUN = {"r0x": R0[0], "r0y": R0[1], "r0z": R0[2], "v0x": V0[0], "v0y": V0[1], "v0z": V0[2],
              "centaur_burnout_mass": 936.3979909828258, "psi": 1.4348258045090025,
              "psi_dot": 0.00024938888394937704, "beta": -0.22738975255417646,
              "beta_dot": -0.0005743574821446059, "lam_dot": -0.002211870437, "lam0": 36.915753896419645,
@@ -118,6 +118,25 @@ def calibrate(m, cur):
             return r1, carry(r1, s1)
         b0, f0, b1, r, cur = b1, f1, b1 - f1 * (b1 - b0) / (f1 - f0), r1, carry(r1, s1)
     return None, cur
+
+
+def secant(m, cur, settings, x0, x1):
+    """Secant on a scalar x until the rate-limited tf = t_dep, the rest of the settings
+    carried from solve to solve; `settings(x)` gives the settings that x changes, and `cur`
+    must be solved at x0. Returns (x, solution, settings), or None without convergence."""
+    t = dict(cur); t.update(settings(x0))
+    f0 = solve(m, t)["figures"]["tf"] - TDEP[m]
+    for _ in range(20):
+        t = dict(cur); t.update(settings(x1))
+        s1 = solve(m, t)
+        if not s1.get("converged"):
+            return None
+        cur = carry(s1, t)
+        f1 = s1["figures"]["tf"] - TDEP[m]
+        if abs(f1) < 1e-7:
+            return x1, s1, cur
+        x0, f0, x1 = x1, f1, x1 - f1 * (x1 - x0) / (f1 - f0)
+    return None
 
 
 def jump(m, sets):
@@ -215,14 +234,10 @@ def lofted():
         sol, cur = calibrate(m, cur)
         row(f"gamma(t0) +{dg} deg", m, sol, cur)
     sol, cur = cont(m, cur, rv(*perturb(dgam=21.0)) | {"centaur_burnout_mass": 1800.0}, 3)
-    g0, f0, g1 = 21.0, sol["figures"]["tf"] - TDEP[m], 21.5
-    for _ in range(12):
-        t = dict(cur); t.update(rv(*perturb(dgam=g1)))
-        s1 = solve(m, t); cur = carry(s1, t)
-        f1 = s1["figures"]["tf"] - TDEP[m]
-        if abs(f1) < 1e-7:
-            break
-        g0, f0, g1 = g1, f1, g1 - f1 * (g1 - g0) / (f1 - f0)
+    found = secant(m, cur, lambda g: rv(*perturb(dgam=g)), 21.0, 21.5)
+    if found is None:
+        print("no convergence of the secant on the flight-path angle"); return
+    g1, s1, cur = found
     row(f"gamma(t0) +{g1:.3f} deg calibrated, burnout 1800 kg (sheet)", m, s1, cur)
     print("start state:", {k: cur[k] for k in ("r0x", "r0y", "r0z", "v0x", "v0y", "v0z")})
     print("unknowns:", {k: v for k, v in s1["unknowns"].items() if not k.startswith("nu_")})
@@ -247,6 +262,16 @@ def lofted():
         row(f"pitch-over {d} deg extrapolated (h {h:.1f} km, v {vv:.3f} km/s, gamma {g:.1f} deg)", m, sol, cur)
 
 
+def flown(m, d):
+    """The start settings flown by the rebuilt ascent (ascent.py) at the pitch-over d (deg,
+    the sheet's convention), shifted by the rebuild's offset at the sheet's 3.5 deg
+    (0.05 km, 1 m/s) so that 3.5 deg is exactly the sheet's state."""
+    import ascent
+    r35, v35 = (V(x) for x in ascent.state_at(3.5 + ascent.DELTA_SHEET_OFFSET, T0[m]))
+    r, v = (V(x) for x in ascent.state_at(d + ascent.DELTA_SHEET_OFFSET, T0[m]))
+    return rv(r + (R0 - r35), v + (V0 - v35))
+
+
 def pitchover():
     """The start state flown by the rebuilt booster ascent (ascent.py) at each pitch-over
     delta, the burnout mass calibrated at each: the largest calibrated burnout mass is the
@@ -257,16 +282,13 @@ def pitchover():
     grid = {"sun-synchronous": (3.25, 3.0, 2.75, 2.5, 2.25, 2.0, 1.75, 1.5, 1.25, 1.0, 0.75, 0.5),
             "interplanetary": (3.6, 3.7, 3.8, 3.9, 4.0, 3.25, 3.0, 2.5)}
     for m in [a for a in sys.argv[3:] if a in grid] or grid:
-        # Shifted by the rebuild's offset at the sheet's 3.5 deg (0.05 km, 1 m/s), so
-        # that 3.5 deg is exactly the shipped state.
-        r35, v35 = (V(x) for x in ascent.state_at(3.5 + ascent.DELTA_SHEET_OFFSET, T0[m]))
         cur = start(m)
         for d in grid[m]:
             if m == "interplanetary" and d == 3.25:
                 cur = start(m)
             r, v = (V(x) for x in ascent.state_at(d + ascent.DELTA_SHEET_OFFSET, T0[m]))
             h, vv, g = ascent.describe(r, v)
-            sol, cur2 = cont(m, cur, rv(r + (R0 - r35), v + (V0 - v35)), 3)
+            sol, cur2 = cont(m, cur, flown(m, d), 3)
             if sol is not None:
                 sol, cur2 = calibrate(m, cur2)
             name = f"pitch-over {d} deg flown (h {h:.1f} km, v {vv:.3f} km/s, gamma {g:.1f} deg)"
@@ -281,27 +303,15 @@ def pitchover_calibrated():
     """Sun-synchronous: the sheet's burnout mass (1800 kg) kept and the pitch-over
     calibrated instead (the sheet's first-named candidate), so that the rate-limited
     solution injects 800 kg at depletion; prints the start state and both solutions."""
-    import ascent
     m = "sun-synchronous"
-    r35, v35 = (V(x) for x in ascent.state_at(3.5 + ascent.DELTA_SHEET_OFFSET, T0[m]))
-    def start(d):
-        r, v = (V(x) for x in ascent.state_at(d + ascent.DELTA_SHEET_OFFSET, T0[m]))
-        return rv(r + (R0 - r35), v + (V0 - v35))
     cur = start(m)
     for d in (3.0, 2.5, 2.0, 1.5, 1.25):
-        sol, cur = cont(m, cur, start(d), 3)
-    sol, cur = cont(m, cur, start(1.05) | {"centaur_burnout_mass": 1800.0}, 4)
-    d0, f0, d1 = 1.05, sol["figures"]["tf"] - TDEP[m], 1.1
-    for _ in range(20):
-        t = dict(cur); t.update(start(d1))
-        s1 = solve(m, t)
-        if not s1.get("converged"):
-            print("no convergence at", d1); return
-        cur = carry(s1, t)
-        f1 = s1["figures"]["tf"] - TDEP[m]
-        if abs(f1) < 1e-7:
-            break
-        d0, f0, d1 = d1, f1, d1 - f1 * (d1 - d0) / (f1 - f0)
+        sol, cur = cont(m, cur, flown(m, d), 3)
+    sol, cur = cont(m, cur, flown(m, 1.05) | {"centaur_burnout_mass": 1800.0}, 4)
+    found = secant(m, cur, lambda d: flown(m, d), 1.05, 1.1)
+    if found is None:
+        print("no convergence of the secant on the pitch-over"); return
+    d1, s1, cur = found
     row(f"pitch-over {d1:.6f} deg calibrated, burnout 1800 kg (sheet)", m, s1, cur)
     print("delta:", repr(d1))
     print("start state:", {k: cur[k] for k in ("r0x", "r0y", "r0z", "v0x", "v0y", "v0z")})
